@@ -1,0 +1,712 @@
+//! Exact nearest-two search over a few columns (the eta group), for a set of
+//! points that grows, shrinks and moves: the nodes of a growing network.
+//!
+//! [`Index`] keeps the points' coordinates in one row-major buffer and answers
+//! by brute force while the set is small; past [`GRID_MIN_POINTS`] points (and
+//! for at most [`GRID_MAX_DIM`] columns) it also maintains a uniform [`Grid`]
+//! and searches it ring by ring with an exact stopping radius. Both answer
+//! with the same winner and second: ties go to the lower id, and distances are
+//! computed by the one function [`sq_dist`].
+
+/// Below this many points the brute-force scan wins (measured with
+/// `cargo bench --bench index`; see the README).
+pub const GRID_MIN_POINTS: usize = 48;
+/// Above this many columns a grid pays 3^d cells a ring; scan instead.
+pub const GRID_MAX_DIM: usize = 4;
+/// Target number of points per grid cell.
+const TARGET_PER_CELL: f64 = 2.0;
+/// Upper bound on the number of cells of one grid.
+const MAX_CELLS: usize = 1 << 22;
+
+/// Squared Euclidean distance; the one definition both searches use.
+#[inline(always)]
+pub fn sq_dist(a: &[f64], b: &[f64]) -> f64 {
+    let mut s = 0.0;
+    for (x, y) in a.iter().zip(b) {
+        let d = x - y;
+        s += d * d;
+    }
+    s
+}
+
+/// The nearest and second-nearest points of a query, with squared distances.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NearestTwo {
+    /// Id of the nearest point.
+    pub first: usize,
+    /// Squared distance to it.
+    pub first_sq: f64,
+    /// Id of the second-nearest point.
+    pub second: usize,
+    /// Squared distance to it.
+    pub second_sq: f64,
+}
+
+/// Running best two under the order (distance, id).
+#[derive(Clone, Copy)]
+struct BestTwo {
+    d1: f64,
+    i1: usize,
+    d2: f64,
+    i2: usize,
+}
+
+impl BestTwo {
+    const EMPTY: BestTwo = BestTwo {
+        d1: f64::INFINITY,
+        i1: usize::MAX,
+        d2: f64::INFINITY,
+        i2: usize::MAX,
+    };
+
+    #[inline(always)]
+    fn offer(&mut self, d: f64, i: usize) {
+        if d < self.d2 || (d == self.d2 && i < self.i2) {
+            if d < self.d1 || (d == self.d1 && i < self.i1) {
+                self.d2 = self.d1;
+                self.i2 = self.i1;
+                self.d1 = d;
+                self.i1 = i;
+            } else {
+                self.d2 = d;
+                self.i2 = i;
+            }
+        }
+    }
+
+    fn result(self) -> Option<NearestTwo> {
+        (self.i2 != usize::MAX).then_some(NearestTwo {
+            first: self.i1,
+            first_sq: self.d1,
+            second: self.i2,
+            second_sq: self.d2,
+        })
+    }
+}
+
+/// Brute-force nearest two of `q` among the rows of `coords` (`dim` columns).
+/// The naive twin of the grid search. `None` with fewer than two points.
+pub fn brute_nearest_two(coords: &[f64], dim: usize, q: &[f64]) -> Option<NearestTwo> {
+    let mut best = BestTwo::EMPTY;
+    for (i, p) in coords.chunks_exact(dim).enumerate() {
+        best.offer(sq_dist(p, q), i);
+    }
+    best.result()
+}
+
+/// Brute-force nearest point of `q`: `(id, squared distance)`.
+pub fn brute_nearest(coords: &[f64], dim: usize, q: &[f64]) -> Option<(usize, f64)> {
+    let mut best: Option<(usize, f64)> = None;
+    for (i, p) in coords.chunks_exact(dim).enumerate() {
+        let d = sq_dist(p, q);
+        if best.is_none_or(|(_, bd)| d < bd) {
+            best = Some((i, d));
+        }
+    }
+    best
+}
+
+/// A uniform grid of cells over a box, each cell listing the ids it holds.
+/// Points outside the box are clamped into its border cells, which keeps the
+/// search exact (the stopping bound treats border cells as unbounded).
+#[derive(Debug, Clone)]
+pub struct Grid {
+    dim: usize,
+    lo: Vec<f64>,
+    cell: f64,
+    shape: Vec<usize>,
+    cells: Vec<Vec<u32>>,
+    /// For each id: its cell and its position in that cell's list.
+    slot: Vec<(u32, u32)>,
+}
+
+impl Grid {
+    /// An empty grid over the box `[lo, hi]` with cells of edge `cell`.
+    /// The cell is enlarged when the box would need more than `MAX_CELLS`.
+    pub fn new(lo: &[f64], hi: &[f64], cell: f64) -> Grid {
+        let dim = lo.len();
+        let extent: Vec<f64> = lo.iter().zip(hi).map(|(a, b)| (b - a).max(0.0)).collect();
+        let mut cell = if cell.is_finite() && cell > 0.0 {
+            cell
+        } else {
+            1.0
+        };
+        loop {
+            let total = extent
+                .iter()
+                .map(|e| (e / cell).floor() + 1.0)
+                .product::<f64>();
+            if total <= MAX_CELLS as f64 {
+                break;
+            }
+            cell *= 1.5;
+        }
+        let shape: Vec<usize> = extent
+            .iter()
+            .map(|e| (e / cell).floor() as usize + 1)
+            .collect();
+        let n_cells = shape.iter().product();
+        Grid {
+            dim,
+            lo: lo.to_vec(),
+            cell,
+            shape,
+            cells: vec![Vec::new(); n_cells],
+            slot: Vec::new(),
+        }
+    }
+
+    /// A grid sized for the rows of `coords`: their bounding box, cells
+    /// holding about two points each, every row inserted with id = row.
+    pub fn build(coords: &[f64], dim: usize) -> Grid {
+        let n = coords.len() / dim.max(1);
+        let (lo, hi) = bounding_box(coords, dim);
+        // Volume over the axes with extent; constant axes get one cell.
+        let spread: Vec<f64> = lo.iter().zip(&hi).map(|(a, b)| b - a).collect();
+        let live: Vec<f64> = spread.iter().copied().filter(|e| *e > 0.0).collect();
+        let cell = if live.is_empty() {
+            1.0
+        } else {
+            let vol: f64 = live.iter().product();
+            let cells_wanted = (n as f64 / TARGET_PER_CELL).max(1.0);
+            (vol / cells_wanted).powf(1.0 / live.len() as f64)
+        };
+        let mut grid = Grid::new(&lo, &hi, cell);
+        for (i, p) in coords.chunks_exact(dim).enumerate() {
+            grid.insert(i, p);
+        }
+        grid
+    }
+
+    /// Edge length of a cell.
+    pub fn cell_size(&self) -> f64 {
+        self.cell
+    }
+
+    fn cell_coord(&self, p: &[f64], axis: usize) -> usize {
+        let c = ((p[axis] - self.lo[axis]) / self.cell).floor();
+        if c <= 0.0 {
+            0
+        } else {
+            (c as usize).min(self.shape[axis] - 1)
+        }
+    }
+
+    fn cell_of(&self, p: &[f64]) -> usize {
+        let mut flat = 0;
+        for a in 0..self.dim {
+            flat = flat * self.shape[a] + self.cell_coord(p, a);
+        }
+        flat
+    }
+
+    /// Adds id `id` (ids must be added as 0, 1, 2, ... or re-added after
+    /// removal) at position `p`.
+    pub fn insert(&mut self, id: usize, p: &[f64]) {
+        let c = self.cell_of(p);
+        if self.slot.len() <= id {
+            self.slot.resize(id + 1, (u32::MAX, u32::MAX));
+        }
+        self.slot[id] = (c as u32, self.cells[c].len() as u32);
+        self.cells[c].push(id as u32);
+    }
+
+    /// Takes id `id` out of its cell.
+    pub fn remove(&mut self, id: usize) {
+        let (c, pos) = self.slot[id];
+        let list = &mut self.cells[c as usize];
+        list.swap_remove(pos as usize);
+        if let Some(&moved) = list.get(pos as usize) {
+            self.slot[moved as usize].1 = pos;
+        }
+        self.slot[id] = (u32::MAX, u32::MAX);
+    }
+
+    /// Records that id `id` now sits at `p`; touches the cells only when it
+    /// changed cell.
+    pub fn update(&mut self, id: usize, p: &[f64]) {
+        if self.cell_of(p) as u32 != self.slot[id].0 {
+            self.remove(id);
+            self.insert(id, p);
+        }
+    }
+
+    /// Renames id `from` to `to` (`to` must be free): the swap-remove fix-up.
+    pub fn rename(&mut self, from: usize, to: usize) {
+        let (c, pos) = self.slot[from];
+        self.cells[c as usize][pos as usize] = to as u32;
+        self.slot[to] = (c, pos);
+        self.slot[from] = (u32::MAX, u32::MAX);
+    }
+
+    /// Drops the slot table to `n` ids (after the last id was removed).
+    pub fn truncate(&mut self, n: usize) {
+        self.slot.truncate(n);
+    }
+
+    /// Calls `f(id)` for every id in the cells at Chebyshev ring `r` around
+    /// cell `center` (per-axis coordinates). Returns false when the ring lies
+    /// wholly outside the grid.
+    fn for_ring(&self, center: &[usize; GRID_MAX_DIM], r: usize, mut f: impl FnMut(u32)) -> bool {
+        let dim = self.dim;
+        let mut lo = [0usize; GRID_MAX_DIM];
+        let mut hi = [0usize; GRID_MAX_DIM];
+        let mut any = false;
+        for a in 0..dim {
+            lo[a] = center[a].saturating_sub(r);
+            hi[a] = (center[a] + r).min(self.shape[a] - 1);
+            if center[a] >= r || center[a] + r < self.shape[a] {
+                any = true;
+            }
+        }
+        if !any && r > 0 {
+            return false;
+        }
+        let mut cur = lo;
+        loop {
+            // Only cells on the ring itself (some axis at offset exactly r).
+            if r == 0 || (0..dim).any(|a| center[a].abs_diff(cur[a]) == r) {
+                let flat = (0..dim).fold(0, |flat, a| flat * self.shape[a] + cur[a]);
+                for &id in &self.cells[flat] {
+                    f(id);
+                }
+            }
+            // Advance the odometer over the block [lo, hi].
+            let mut a = dim;
+            loop {
+                if a == 0 {
+                    return true;
+                }
+                a -= 1;
+                if cur[a] < hi[a] {
+                    cur[a] += 1;
+                    break;
+                }
+                cur[a] = lo[a];
+            }
+        }
+    }
+
+    /// Distance from `q` to the outside of the block of cells within ring `r`
+    /// of `center`; infinite when the block covers the whole grid.
+    fn covered_gap(&self, q: &[f64], center: &[usize; GRID_MAX_DIM], r: usize) -> f64 {
+        let mut gap = f64::INFINITY;
+        for a in 0..self.dim {
+            if center[a] > r {
+                let lower = self.lo[a] + (center[a] - r) as f64 * self.cell;
+                gap = gap.min(q[a] - lower);
+            }
+            if center[a] + r < self.shape[a] - 1 {
+                let upper = self.lo[a] + (center[a] + r + 1) as f64 * self.cell;
+                gap = gap.min(upper - q[a]);
+            }
+        }
+        gap.max(0.0)
+    }
+
+    fn center(&self, q: &[f64]) -> [usize; GRID_MAX_DIM] {
+        let mut c = [0usize; GRID_MAX_DIM];
+        for (a, slot) in c.iter_mut().enumerate().take(self.dim) {
+            *slot = self.cell_coord(q, a);
+        }
+        c
+    }
+
+    /// Exact nearest two of `q`; `coords` holds the points by id.
+    pub fn nearest_two(&self, coords: &[f64], q: &[f64]) -> Option<NearestTwo> {
+        let dim = self.dim;
+        let center = self.center(q);
+        let mut best = BestTwo::EMPTY;
+        let mut r = 0;
+        loop {
+            let inside = self.for_ring(&center, r, |id| {
+                let id = id as usize;
+                best.offer(sq_dist(&coords[id * dim..id * dim + dim], q), id);
+            });
+            let gap = self.covered_gap(q, &center, r);
+            // Unseen points are at least `gap` away; the margin keeps rounding
+            // from hiding an exact tie with a lower id.
+            if !inside || gap.is_infinite() || best.d2 < gap * gap * (1.0 - 1e-9) {
+                return best.result();
+            }
+            r += 1;
+        }
+    }
+
+    /// Whether some point lies within distance `radius` of `q` (inclusive).
+    pub fn any_within(&self, coords: &[f64], q: &[f64], radius: f64) -> bool {
+        let dim = self.dim;
+        let center = self.center(q);
+        let r2 = radius * radius;
+        let mut r = 0;
+        loop {
+            let mut hit = false;
+            let inside = self.for_ring(&center, r, |id| {
+                let id = id as usize;
+                hit |= sq_dist(&coords[id * dim..id * dim + dim], q) <= r2;
+            });
+            if hit {
+                return true;
+            }
+            let gap = self.covered_gap(q, &center, r);
+            if !inside || gap.is_infinite() || gap > radius * (1.0 + 1e-9) {
+                return false;
+            }
+            r += 1;
+        }
+    }
+}
+
+/// Per-column minimum and maximum of row-major `coords`.
+pub fn bounding_box(coords: &[f64], dim: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut lo = vec![f64::INFINITY; dim];
+    let mut hi = vec![f64::NEG_INFINITY; dim];
+    for p in coords.chunks_exact(dim) {
+        for a in 0..dim {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    if coords.is_empty() {
+        lo.fill(0.0);
+        hi.fill(0.0);
+    }
+    (lo, hi)
+}
+
+/// A moving point set with exact nearest-two search: brute force while small,
+/// a uniform grid once it is large. Ids are dense, `0..len()`; removal is
+/// swap-with-last, mirroring the network's node store.
+#[derive(Debug, Clone)]
+pub struct Index {
+    dim: usize,
+    coords: Vec<f64>,
+    grid: Option<Grid>,
+    grid_built_at: usize,
+    /// Whether a grid may be used at all (tests force brute force with false).
+    allow_grid: bool,
+}
+
+impl Index {
+    /// An empty index over `dim` columns.
+    pub fn new(dim: usize) -> Index {
+        Index {
+            dim,
+            coords: Vec::new(),
+            grid: None,
+            grid_built_at: 0,
+            allow_grid: true,
+        }
+    }
+
+    /// An index that always scans (the naive twin, for tests and benches).
+    pub fn brute_force(dim: usize) -> Index {
+        Index {
+            allow_grid: false,
+            ..Index::new(dim)
+        }
+    }
+
+    /// Number of columns.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.coords.len() / self.dim.max(1)
+    }
+
+    /// Whether the index holds no point.
+    pub fn is_empty(&self) -> bool {
+        self.coords.is_empty()
+    }
+
+    /// Coordinates of point `id`.
+    pub fn point(&self, id: usize) -> &[f64] {
+        &self.coords[id * self.dim..(id + 1) * self.dim]
+    }
+
+    /// All coordinates, row-major.
+    pub fn coords(&self) -> &[f64] {
+        &self.coords
+    }
+
+    /// Whether a grid currently backs the search.
+    pub fn uses_grid(&self) -> bool {
+        self.grid.is_some()
+    }
+
+    fn maybe_regrid(&mut self) {
+        let n = self.len();
+        let wants =
+            self.allow_grid && self.dim <= GRID_MAX_DIM && self.dim > 0 && n >= GRID_MIN_POINTS;
+        if !wants {
+            self.grid = None;
+            return;
+        }
+        let stale = match self.grid {
+            None => true,
+            Some(_) => n > 2 * self.grid_built_at || 4 * n < self.grid_built_at,
+        };
+        if stale {
+            self.grid = Some(Grid::build(&self.coords, self.dim));
+            self.grid_built_at = n;
+        }
+    }
+
+    /// Appends a point; its id is the previous `len()`.
+    pub fn push(&mut self, p: &[f64]) -> usize {
+        let id = self.len();
+        self.coords.extend_from_slice(&p[..self.dim]);
+        if let Some(g) = &mut self.grid {
+            g.insert(id, p);
+        }
+        self.maybe_regrid();
+        id
+    }
+
+    /// Moves point `id` to `p`.
+    pub fn set(&mut self, id: usize, p: &[f64]) {
+        let dim = self.dim;
+        self.coords[id * dim..(id + 1) * dim].copy_from_slice(&p[..dim]);
+        if let Some(g) = &mut self.grid {
+            g.update(id, p);
+        }
+    }
+
+    /// Removes point `id`; the last point takes id `id`.
+    pub fn swap_remove(&mut self, id: usize) {
+        let dim = self.dim;
+        let last = self.len() - 1;
+        if let Some(g) = &mut self.grid {
+            g.remove(id);
+            if id != last {
+                g.rename(last, id);
+            }
+            g.truncate(last);
+        }
+        if id != last {
+            self.coords
+                .copy_within(last * dim..(last + 1) * dim, id * dim);
+        }
+        self.coords.truncate(last * dim);
+        self.maybe_regrid();
+    }
+
+    /// The nearest two points of `q` (ties to the lower id); `None` with
+    /// fewer than two points.
+    pub fn nearest_two(&self, q: &[f64]) -> Option<NearestTwo> {
+        match &self.grid {
+            Some(g) => g.nearest_two(&self.coords, q),
+            None => brute_nearest_two(&self.coords, self.dim, q),
+        }
+    }
+
+    /// The nearest point of `q` and its squared distance (ties to the lower
+    /// id); `None` when empty.
+    pub fn nearest(&self, q: &[f64]) -> Option<(usize, f64)> {
+        if self.len() == 1 {
+            return Some((0, sq_dist(self.point(0), q)));
+        }
+        self.nearest_two(q).map(|n| (n.first, n.first_sq))
+    }
+}
+
+/// The points kept by the minimum-distance filter (thesis 2.3.3): walking the
+/// rows in order, a row is kept when it lies farther than `min_dist` from every
+/// row kept so far. Returns the kept row numbers in order. Uses a grid with
+/// cells of about `min_dist`, so it never compares every pair.
+pub fn min_dist_filter(coords: &[f64], dim: usize, min_dist: f64) -> crate::Result<Vec<usize>> {
+    if dim == 0 {
+        return Err(crate::StragenError::param("dim", dim, "at least 1 column"));
+    }
+    if coords.len() % dim != 0 {
+        return Err(crate::StragenError::Shape {
+            what: "points".into(),
+            got: format!("{} values", coords.len()),
+            expected: format!("a multiple of {dim} columns"),
+        });
+    }
+    if !(min_dist.is_finite() && min_dist >= 0.0) {
+        return Err(crate::StragenError::param(
+            "min_dist",
+            min_dist,
+            "a finite number >= 0",
+        ));
+    }
+    crate::error::check_finite("points", coords, dim)?;
+    let (lo, hi) = bounding_box(coords, dim);
+    let cell = if min_dist > 0.0 { min_dist } else { 1.0 };
+    let mut grid = Grid::new(&lo, &hi, cell);
+    let mut kept_coords: Vec<f64> = Vec::new();
+    let mut kept = Vec::new();
+    for (row, p) in coords.chunks_exact(dim).enumerate() {
+        if kept.is_empty() || !grid.any_within(&kept_coords, p, min_dist) {
+            grid.insert(kept.len(), p);
+            kept_coords.extend_from_slice(p);
+            kept.push(row);
+        }
+    }
+    Ok(kept)
+}
+
+/// Nearest and second-nearest point of each query row: a flat
+/// `[first, second, first, second, ...]` list of point rows. Queries run in
+/// parallel; the answer does not depend on the thread count.
+pub fn batch_nearest_two(
+    points: &[f64],
+    dim: usize,
+    queries: &[f64],
+    query_dim: usize,
+) -> crate::Result<Vec<usize>> {
+    use rayon::prelude::*;
+    if dim == 0 || query_dim != dim {
+        return Err(crate::StragenError::Shape {
+            what: "queries".into(),
+            got: format!("{query_dim} columns"),
+            expected: format!("{dim} columns, as the points (at least 1)"),
+        });
+    }
+    crate::error::check_finite("points", points, dim)?;
+    crate::error::check_finite("queries", queries, dim)?;
+    if points.len() < 2 * dim {
+        return Err(crate::StragenError::EmptyData(
+            "nearest_two needs at least 2 points".into(),
+        ));
+    }
+    let mut index = Index::new(dim);
+    for p in points.chunks_exact(dim) {
+        index.push(p);
+    }
+    Ok(queries
+        .par_chunks_exact(dim)
+        .flat_map_iter(|q| {
+            let n = index.nearest_two(q).expect("at least two points");
+            [n.first, n.second]
+        })
+        .collect())
+}
+
+/// The naive twin of [`min_dist_filter`]: every new row against every kept row.
+pub fn min_dist_filter_brute(coords: &[f64], dim: usize, min_dist: f64) -> Vec<usize> {
+    let mut kept: Vec<usize> = Vec::new();
+    let r2 = min_dist * min_dist;
+    for (row, p) in coords.chunks_exact(dim).enumerate() {
+        let clear = kept
+            .iter()
+            .all(|&k| sq_dist(&coords[k * dim..(k + 1) * dim], p) > r2);
+        if clear {
+            kept.push(row);
+        }
+    }
+    kept
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    fn random_points(n: usize, dim: usize, seed: u64, grid_step: Option<f64>) -> Vec<f64> {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        (0..n * dim)
+            .map(|_| {
+                let v: f64 = rng.random_range(-3.0..5.0);
+                // Snapping to a lattice produces many exact ties.
+                grid_step.map_or(v, |s| (v / s).round() * s)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn grid_matches_brute_force_with_ties() {
+        for dim in 1..=4 {
+            for (seed, step) in [(1, None), (2, Some(0.5)), (3, Some(1.0))] {
+                let pts = random_points(500, dim, seed, step);
+                let grid = Grid::build(&pts, dim);
+                let queries = random_points(300, dim, seed + 100, step);
+                for q in queries.chunks_exact(dim) {
+                    assert_eq!(grid.nearest_two(&pts, q), brute_nearest_two(&pts, dim, q));
+                }
+                // Far outside the box too.
+                let far = vec![40.0; dim];
+                assert_eq!(
+                    grid.nearest_two(&pts, &far),
+                    brute_nearest_two(&pts, dim, &far)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn index_follows_moves_inserts_and_removals() {
+        let dim = 3;
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+        let mut fast = Index::new(dim);
+        let mut slow = Index::brute_force(dim);
+        for step in 0..4000 {
+            let p: Vec<f64> = (0..dim).map(|_| rng.random_range(0.0..1.0)).collect();
+            match rng.random_range(0..10) {
+                0..=4 => {
+                    fast.push(&p);
+                    slow.push(&p);
+                }
+                5..=7 if !fast.is_empty() => {
+                    let id = rng.random_range(0..fast.len());
+                    fast.set(id, &p);
+                    slow.set(id, &p);
+                }
+                8 if !fast.is_empty() => {
+                    let id = rng.random_range(0..fast.len());
+                    fast.swap_remove(id);
+                    slow.swap_remove(id);
+                }
+                _ => {}
+            }
+            assert_eq!(fast.coords(), slow.coords());
+            assert_eq!(fast.nearest_two(&p), slow.nearest_two(&p), "step {step}");
+        }
+        assert!(fast.uses_grid());
+    }
+
+    #[test]
+    fn fewer_than_two_points_gives_none() {
+        let mut idx = Index::new(2);
+        assert_eq!(idx.nearest_two(&[0.0, 0.0]), None);
+        assert_eq!(idx.nearest(&[0.0, 0.0]), None);
+        idx.push(&[1.0, 1.0]);
+        assert_eq!(idx.nearest_two(&[0.0, 0.0]), None);
+        assert_eq!(idx.nearest(&[0.0, 0.0]), Some((0, 2.0)));
+    }
+
+    #[test]
+    fn filter_equals_brute_force() {
+        for dim in 1..=3 {
+            let pts = random_points(3000, dim, 11, None);
+            for d in [0.0, 0.05, 0.15, 0.7, 3.0] {
+                assert_eq!(
+                    min_dist_filter(&pts, dim, d).unwrap(),
+                    min_dist_filter_brute(&pts, dim, d)
+                );
+            }
+        }
+        // Exact-distance ties on a lattice: distance == min_dist is rejected.
+        let lattice = random_points(2000, 2, 5, Some(0.25));
+        assert_eq!(
+            min_dist_filter(&lattice, 2, 0.25).unwrap(),
+            min_dist_filter_brute(&lattice, 2, 0.25)
+        );
+    }
+
+    #[test]
+    fn filter_rejects_bad_input() {
+        assert!(min_dist_filter(&[0.0, 1.0, 2.0], 2, 0.1).is_err());
+        assert!(min_dist_filter(&[0.0, f64::NAN], 2, 0.1).is_err());
+        assert!(min_dist_filter(&[0.0, 1.0], 2, -1.0).is_err());
+        assert!(min_dist_filter(&[0.0, 1.0], 2, f64::INFINITY).is_err());
+        assert!(min_dist_filter(&[0.0, 1.0], 0, 0.1).is_err());
+        assert_eq!(min_dist_filter(&[], 3, 0.1).unwrap(), Vec::<usize>::new());
+    }
+}

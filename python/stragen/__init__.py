@@ -1,0 +1,10 @@
+"""stragen: growing self-organizing networks that learn a robot's state space
+(GNG, GWR, STRAGEN) and plan trajectories over what they learned."""
+
+from __future__ import annotations
+
+from stragen import exceptions
+from stragen._core import __version__
+from stragen.exceptions import StragenError
+
+__all__ = ["__version__", "exceptions", "StragenError"]
