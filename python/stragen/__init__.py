@@ -3,8 +3,9 @@
 
 from __future__ import annotations
 
-from stragen import exceptions
+from stragen import exceptions, models
+from stragen.models import Stragen
 from stragen._core import __version__
 from stragen.exceptions import StragenError
 
-__all__ = ["__version__", "exceptions", "StragenError"]
+__all__ = ["__version__", "exceptions", "models", "Stragen", "StragenError"]

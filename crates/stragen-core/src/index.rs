@@ -407,6 +407,14 @@ impl Index {
         }
     }
 
+    /// An empty index of the same kind (grid allowed or not).
+    pub fn cleared(&self) -> Index {
+        Index {
+            allow_grid: self.allow_grid,
+            ..Index::new(self.dim)
+        }
+    }
+
     /// Number of columns.
     pub fn dim(&self) -> usize {
         self.dim

@@ -5,6 +5,13 @@
 //! the `stragen-py` binding crate.
 
 pub mod error;
+pub mod graph;
 pub mod index;
+pub mod layout;
+pub mod metrics;
+pub mod models;
+pub mod normalize;
+pub mod prune;
+pub mod sampling;
 
 pub use error::{Result, StragenError};

@@ -1,22 +1,14 @@
 //! PyO3 bindings of stragen-core: array conversion, error mapping, GIL
 //! release. No algorithm lives here.
 
+mod arrays;
 mod errors;
+mod model;
 
+use arrays::rows;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
-
-/// Copies a 2-D float64 array into a row-major buffer, with its shape.
-fn rows(array: &PyReadonlyArray2<'_, f64>) -> (Vec<f64>, usize, usize) {
-    let view = array.as_array();
-    let (n, d) = view.dim();
-    let data = match view.as_slice() {
-        Some(s) => s.to_vec(),
-        None => view.iter().copied().collect(),
-    };
-    (data, n, d)
-}
 
 /// Row numbers kept by the minimum-distance filter (thesis 2.3.3): in order,
 /// a row is kept when it lies farther than `min_dist` from every kept row.
@@ -61,5 +53,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(min_dist_filter, m)?)?;
     m.add_function(wrap_pyfunction!(nearest_two, m)?)?;
+    m.add_class::<model::PyModel>()?;
     Ok(())
 }

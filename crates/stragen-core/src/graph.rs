@@ -1,0 +1,661 @@
+//! The network store shared by every model: node weights in one contiguous
+//! buffer (node-major, that is a column-major `dim x n` matrix), per-node
+//! counters in parallel vectors, and undirected edges stored once with their
+//! age in an edge table that per-node adjacency lists point into.
+//!
+//! Node and edge ids are dense. Removal is swap-with-last plus one fix-up, so
+//! it costs O(degree). The nearest-two [`Index`] over the neighbourhood
+//! columns (eta) is kept in step with every insert, move and delete.
+
+use crate::index::{Index, NearestTwo};
+use nalgebra::DMatrixView;
+use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
+
+/// Marks a node that was not created at a data sample (interpolated nodes).
+pub const NO_ORIGIN: u32 = u32::MAX;
+
+/// An undirected edge between nodes `a` and `b` (stored once) with its age.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Edge {
+    /// One end.
+    pub a: u32,
+    /// The other end.
+    pub b: u32,
+    /// Age in steps since the edge was last refreshed (GNG, GWR).
+    pub age: u32,
+}
+
+impl Edge {
+    /// The end that is not `n`.
+    #[inline]
+    pub fn other(&self, n: usize) -> usize {
+        if self.a as usize == n {
+            self.b as usize
+        } else {
+            self.a as usize
+        }
+    }
+}
+
+/// Nodes, counters and edges of a growing network.
+#[derive(Debug, Clone)]
+pub struct Network {
+    dim: usize,
+    eta: Vec<usize>,
+    weights: Vec<f64>,
+    /// Times each node won (sigma in STRAGEN).
+    pub(crate) wins: Vec<u64>,
+    /// Accumulated error (GNG).
+    pub(crate) error: Vec<f64>,
+    /// Firing counter h (GWR).
+    pub(crate) firing: Vec<f64>,
+    /// Step at which `error` was last brought up to date (GNG lazy decay).
+    pub(crate) stamp: Vec<u64>,
+    /// Data row a node was created at, or [`NO_ORIGIN`].
+    pub(crate) origin: Vec<u32>,
+    /// Number of adaptation steps that moved the node.
+    pub(crate) moves: Vec<u32>,
+    edges: Vec<Edge>,
+    /// Per node: (neighbour, edge id).
+    adj: Vec<Vec<(u32, u32)>>,
+    index: Index,
+    eta_buf: Vec<f64>,
+}
+
+impl Network {
+    /// An empty network of `dim`-column nodes searched on columns `eta`.
+    pub fn new(dim: usize, eta: Vec<usize>) -> Network {
+        let k = eta.len();
+        Network {
+            dim,
+            eta,
+            weights: Vec::new(),
+            wins: Vec::new(),
+            error: Vec::new(),
+            firing: Vec::new(),
+            stamp: Vec::new(),
+            origin: Vec::new(),
+            moves: Vec::new(),
+            edges: Vec::new(),
+            adj: Vec::new(),
+            index: Index::new(k),
+            eta_buf: vec![0.0; k],
+        }
+    }
+
+    /// Same as [`Network::new`] but the index always scans (the naive twin).
+    pub fn new_brute_force(dim: usize, eta: Vec<usize>) -> Network {
+        let k = eta.len();
+        Network {
+            index: Index::brute_force(k),
+            ..Network::new(dim, eta)
+        }
+    }
+
+    /// Number of columns of a node.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// The neighbourhood columns the search uses.
+    pub fn eta(&self) -> &[usize] {
+        &self.eta
+    }
+
+    /// Number of nodes.
+    pub fn n_nodes(&self) -> usize {
+        self.wins.len()
+    }
+
+    /// Number of edges.
+    pub fn n_edges(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// Weights of node `i`.
+    #[inline]
+    pub fn weights(&self, i: usize) -> &[f64] {
+        &self.weights[i * self.dim..(i + 1) * self.dim]
+    }
+
+    /// All weights, node-major (`n_nodes * dim` values).
+    pub fn all_weights(&self) -> &[f64] {
+        &self.weights
+    }
+
+    /// The weights as a `dim x n_nodes` nalgebra matrix view (a node is a column).
+    pub fn matrix(&self) -> DMatrixView<'_, f64> {
+        DMatrixView::from_slice(&self.weights, self.dim, self.n_nodes())
+    }
+
+    /// Times node `i` won.
+    pub fn wins(&self, i: usize) -> u64 {
+        self.wins[i]
+    }
+
+    /// Data row node `i` was created at, if any.
+    pub fn origin(&self, i: usize) -> Option<usize> {
+        (self.origin[i] != NO_ORIGIN).then_some(self.origin[i] as usize)
+    }
+
+    /// Number of adaptation steps that moved node `i`.
+    pub fn moves(&self, i: usize) -> u32 {
+        self.moves[i]
+    }
+
+    /// Accumulated error of node `i` as stored (GNG keeps it lazily decayed).
+    pub fn stored_error(&self, i: usize) -> f64 {
+        self.error[i]
+    }
+
+    /// Firing counter of node `i` (GWR).
+    pub fn firing(&self, i: usize) -> f64 {
+        self.firing[i]
+    }
+
+    /// Eta coordinates of node `i`.
+    #[inline]
+    pub fn eta_point(&self, i: usize) -> &[f64] {
+        self.index.point(i)
+    }
+
+    /// Euclidean distance between nodes `i` and `j` on the eta columns.
+    #[inline]
+    pub fn eta_dist(&self, i: usize, j: usize) -> f64 {
+        crate::index::sq_dist(self.eta_point(i), self.eta_point(j)).sqrt()
+    }
+
+    fn eta_of(&mut self, w: &[f64]) {
+        for (slot, &c) in self.eta_buf.iter_mut().zip(&self.eta) {
+            *slot = w[c];
+        }
+    }
+
+    /// Adds a node with weights `w` (length `dim`); returns its id.
+    pub fn add_node(&mut self, w: &[f64], origin: Option<usize>) -> usize {
+        let id = self.n_nodes();
+        self.weights.extend_from_slice(&w[..self.dim]);
+        self.wins.push(0);
+        self.error.push(0.0);
+        self.firing.push(0.0);
+        self.stamp.push(0);
+        self.origin.push(origin.map_or(NO_ORIGIN, |o| o as u32));
+        self.moves.push(0);
+        self.adj.push(Vec::new());
+        self.eta_of(w);
+        let eta = std::mem::take(&mut self.eta_buf);
+        self.index.push(&eta);
+        self.eta_buf = eta;
+        id
+    }
+
+    /// Replaces the weights of node `i`.
+    pub fn set_weights(&mut self, i: usize, w: &[f64]) {
+        let dim = self.dim;
+        self.weights[i * dim..(i + 1) * dim].copy_from_slice(&w[..dim]);
+        self.sync_index(i);
+    }
+
+    /// Moves node `i` a fraction `rate` of the way towards `x`: the whole
+    /// weight vector, `w += rate * (x - w)`.
+    pub fn move_toward(&mut self, i: usize, x: &[f64], rate: f64) {
+        let dim = self.dim;
+        for (w, &xv) in self.weights[i * dim..(i + 1) * dim].iter_mut().zip(x) {
+            *w += rate * (xv - *w);
+        }
+        self.moves[i] = self.moves[i].saturating_add(1);
+        self.sync_index(i);
+    }
+
+    fn sync_index(&mut self, i: usize) {
+        let dim = self.dim;
+        for (slot, &c) in self.eta_buf.iter_mut().zip(&self.eta) {
+            *slot = self.weights[i * dim + c];
+        }
+        let eta = std::mem::take(&mut self.eta_buf);
+        self.index.set(i, &eta);
+        self.eta_buf = eta;
+    }
+
+    /// Nearest and second-nearest node of a point given on the eta columns.
+    #[inline]
+    pub fn nearest_two(&self, q_eta: &[f64]) -> Option<NearestTwo> {
+        self.index.nearest_two(q_eta)
+    }
+
+    /// Nearest node of a point given on the eta columns, with its squared distance.
+    #[inline]
+    pub fn nearest(&self, q_eta: &[f64]) -> Option<(usize, f64)> {
+        self.index.nearest(q_eta)
+    }
+
+    /// Whether the nearest-two search currently uses the grid.
+    pub fn uses_grid(&self) -> bool {
+        self.index.uses_grid()
+    }
+
+    /// The edge table.
+    pub fn edges(&self) -> &[Edge] {
+        &self.edges
+    }
+
+    /// Edge `e`.
+    pub fn edge(&self, e: usize) -> &Edge {
+        &self.edges[e]
+    }
+
+    /// Mutable access to the age of edge `e`.
+    pub fn age_mut(&mut self, e: usize) -> &mut u32 {
+        &mut self.edges[e].age
+    }
+
+    /// Neighbours of node `i` with the id of the joining edge.
+    #[inline]
+    pub fn adjacency(&self, i: usize) -> &[(u32, u32)] {
+        &self.adj[i]
+    }
+
+    /// Neighbours of node `i`.
+    pub fn neighbors(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        self.adj[i].iter().map(|&(n, _)| n as usize)
+    }
+
+    /// Number of neighbours of node `i`.
+    #[inline]
+    pub fn degree(&self, i: usize) -> usize {
+        self.adj[i].len()
+    }
+
+    /// The edge joining `a` and `b`, if any. O(degree).
+    pub fn find_edge(&self, a: usize, b: usize) -> Option<usize> {
+        let (x, y) = if self.adj[a].len() <= self.adj[b].len() {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        self.adj[x]
+            .iter()
+            .find(|&&(n, _)| n as usize == y)
+            .map(|&(_, e)| e as usize)
+    }
+
+    /// Joins `a` and `b` (age 0) unless already joined; returns the edge id
+    /// and whether it was created. Self-loops are refused (`None`).
+    pub fn connect(&mut self, a: usize, b: usize) -> Option<(usize, bool)> {
+        if a == b {
+            return None;
+        }
+        if let Some(e) = self.find_edge(a, b) {
+            return Some((e, false));
+        }
+        let e = self.edges.len();
+        let (lo, hi) = (a.min(b), a.max(b));
+        self.edges.push(Edge {
+            a: lo as u32,
+            b: hi as u32,
+            age: 0,
+        });
+        self.adj[a].push((b as u32, e as u32));
+        self.adj[b].push((a as u32, e as u32));
+        Some((e, true))
+    }
+
+    fn unlink(&mut self, node: usize, e: usize) {
+        let list = &mut self.adj[node];
+        if let Some(pos) = list.iter().position(|&(_, x)| x as usize == e) {
+            list.remove(pos);
+        }
+    }
+
+    fn relabel_edge(&mut self, node: usize, from: usize, to: usize) {
+        for entry in self.adj[node].iter_mut() {
+            if entry.1 as usize == from {
+                entry.1 = to as u32;
+            }
+        }
+    }
+
+    /// Removes edge `e`; the last edge takes id `e`.
+    pub fn remove_edge(&mut self, e: usize) {
+        let Edge { a, b, .. } = self.edges[e];
+        self.unlink(a as usize, e);
+        self.unlink(b as usize, e);
+        let last = self.edges.len() - 1;
+        if e != last {
+            let moved = self.edges[last];
+            self.edges[e] = moved;
+            self.relabel_edge(moved.a as usize, last, e);
+            self.relabel_edge(moved.b as usize, last, e);
+        }
+        self.edges.pop();
+    }
+
+    /// Removes the edge joining `a` and `b`; returns whether there was one.
+    pub fn disconnect(&mut self, a: usize, b: usize) -> bool {
+        match self.find_edge(a, b) {
+            Some(e) => {
+                self.remove_edge(e);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Removes node `i` and its edges; the last node takes id `i`.
+    pub fn remove_node(&mut self, i: usize) {
+        while let Some(&(_, e)) = self.adj[i].last() {
+            self.remove_edge(e as usize);
+        }
+        let last = self.n_nodes() - 1;
+        let dim = self.dim;
+        if i != last {
+            self.weights
+                .copy_within(last * dim..(last + 1) * dim, i * dim);
+            self.wins[i] = self.wins[last];
+            self.error[i] = self.error[last];
+            self.firing[i] = self.firing[last];
+            self.stamp[i] = self.stamp[last];
+            self.origin[i] = self.origin[last];
+            self.moves[i] = self.moves[last];
+            self.adj.swap(i, last);
+            let moved = std::mem::take(&mut self.adj[i]);
+            for &(nb, e) in &moved {
+                let edge = &mut self.edges[e as usize];
+                if edge.a as usize == last {
+                    edge.a = i as u32;
+                } else {
+                    edge.b = i as u32;
+                }
+                if edge.a > edge.b {
+                    std::mem::swap(&mut edge.a, &mut edge.b);
+                }
+                for entry in self.adj[nb as usize].iter_mut() {
+                    if entry.1 == e {
+                        entry.0 = i as u32;
+                    }
+                }
+            }
+            self.adj[i] = moved;
+        }
+        self.weights.truncate(last * dim);
+        self.wins.pop();
+        self.error.pop();
+        self.firing.pop();
+        self.stamp.pop();
+        self.origin.pop();
+        self.moves.pop();
+        self.adj.pop();
+        self.index.swap_remove(i);
+    }
+
+    /// Keeps the nodes with `keep[i]` true, in their order, and the edges
+    /// between kept nodes, in their order. Ids are renumbered densely.
+    pub fn retain_nodes(&mut self, keep: &[bool]) {
+        let mut fresh = Network {
+            index: self.index.cleared(),
+            ..Network::new(self.dim, self.eta.clone())
+        };
+        let mut new_id = vec![u32::MAX; self.n_nodes()];
+        for i in (0..self.n_nodes()).filter(|&i| keep[i]) {
+            let j = fresh.add_node(self.weights(i), self.origin(i));
+            fresh.wins[j] = self.wins[i];
+            fresh.error[j] = self.error[i];
+            fresh.firing[j] = self.firing[i];
+            fresh.stamp[j] = self.stamp[i];
+            fresh.moves[j] = self.moves[i];
+            new_id[i] = j as u32;
+        }
+        for edge in &self.edges {
+            let (a, b) = (new_id[edge.a as usize], new_id[edge.b as usize]);
+            if a != u32::MAX && b != u32::MAX {
+                let (e, _) = fresh
+                    .connect(a as usize, b as usize)
+                    .expect("distinct kept ends");
+                fresh.edges[e].age = edge.age;
+            }
+        }
+        *self = fresh;
+    }
+
+    /// Removes every node without a neighbour, keeping the others' order.
+    /// Returns how many were removed.
+    pub fn remove_isolated(&mut self) -> usize {
+        let keep: Vec<bool> = (0..self.n_nodes()).map(|i| self.degree(i) > 0).collect();
+        let removed = keep.iter().filter(|k| !**k).count();
+        if removed > 0 {
+            self.retain_nodes(&keep);
+        }
+        removed
+    }
+
+    /// Connected-component label of every node (labels `0..count`, in order
+    /// of each component's lowest node) and the number of components.
+    pub fn components(&self) -> (Vec<usize>, usize) {
+        let n = self.n_nodes();
+        let mut label = vec![usize::MAX; n];
+        let mut queue = VecDeque::new();
+        let mut count = 0;
+        for s in 0..n {
+            if label[s] != usize::MAX {
+                continue;
+            }
+            label[s] = count;
+            queue.push_back(s);
+            while let Some(u) = queue.pop_front() {
+                for v in self.neighbors(u) {
+                    if label[v] == usize::MAX {
+                        label[v] = count;
+                        queue.push_back(v);
+                    }
+                }
+            }
+            count += 1;
+        }
+        (label, count)
+    }
+
+    /// Whether removing edge `e` would split its component (the edge is a
+    /// bridge). Two breadth-first searches, one from each end, expanded in
+    /// turn: the cost is bounded by the smaller side or the shortest cycle.
+    pub fn is_bridge(&self, e: usize, scratch: &mut BridgeScratch) -> bool {
+        let Edge { a, b, .. } = self.edges[e];
+        scratch.prepare(self.n_nodes());
+        let gen = scratch.generation;
+        let (a, b) = (a as usize, b as usize);
+        scratch.mark[a] = (gen, 1);
+        scratch.mark[b] = (gen, 2);
+        scratch.queues[0].clear();
+        scratch.queues[1].clear();
+        scratch.queues[0].push_back(a);
+        scratch.queues[1].push_back(b);
+        loop {
+            for side in 0..2 {
+                let Some(u) = scratch.queues[side].pop_front() else {
+                    return true;
+                };
+                let me = side as u8 + 1;
+                for &(v, edge) in &self.adj[u] {
+                    if edge as usize == e {
+                        continue;
+                    }
+                    let v = v as usize;
+                    let (g, s) = scratch.mark[v];
+                    if g == gen {
+                        if s != me {
+                            return false;
+                        }
+                    } else {
+                        scratch.mark[v] = (gen, me);
+                        scratch.queues[side].push_back(v);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Edges as `(a, b)` pairs, in edge-id order.
+    pub fn edge_pairs(&self) -> Vec<(usize, usize)> {
+        self.edges
+            .iter()
+            .map(|e| (e.a as usize, e.b as usize))
+            .collect()
+    }
+
+    /// Checks the internal invariants (for tests): every edge joins two live
+    /// distinct nodes, appears in both adjacency lists, no duplicate edges,
+    /// and the index matches the weights.
+    pub fn check_invariants(&self) -> Result<(), String> {
+        let n = self.n_nodes();
+        let mut seen = std::collections::HashSet::new();
+        for (id, e) in self.edges.iter().enumerate() {
+            let (a, b) = (e.a as usize, e.b as usize);
+            if a >= n || b >= n || a == b {
+                return Err(format!("edge {id} joins {a} and {b} with {n} nodes"));
+            }
+            if !seen.insert((a.min(b), a.max(b))) {
+                return Err(format!("edge {a}-{b} stored twice"));
+            }
+            if !self.adj[a].contains(&(b as u32, id as u32))
+                || !self.adj[b].contains(&(a as u32, id as u32))
+            {
+                return Err(format!("edge {id} missing from an adjacency list"));
+            }
+        }
+        let total: usize = self.adj.iter().map(Vec::len).sum();
+        if total != 2 * self.edges.len() {
+            return Err("adjacency lists hold stale entries".into());
+        }
+        for i in 0..n {
+            let w = self.weights(i);
+            if self
+                .eta
+                .iter()
+                .zip(self.eta_point(i))
+                .any(|(&c, &v)| w[c] != v)
+            {
+                return Err(format!("index out of step for node {i}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reusable marks for [`Network::is_bridge`], so a check does not clear O(n).
+#[derive(Debug, Default)]
+pub struct BridgeScratch {
+    mark: Vec<(u32, u8)>,
+    generation: u32,
+    queues: [VecDeque<usize>; 2],
+}
+
+impl BridgeScratch {
+    fn prepare(&mut self, n: usize) {
+        if self.mark.len() < n {
+            self.mark.resize(n, (0, 0));
+        }
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.mark.fill((0, 0));
+            self.generation = 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square() -> Network {
+        // 0-1-2-3-0 cycle plus a pendant 4 on 3.
+        let mut net = Network::new(2, vec![0, 1]);
+        for p in [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [-1.0, 1.0]] {
+            net.add_node(&p, None);
+        }
+        for (a, b) in [(0, 1), (1, 2), (2, 3), (3, 0), (3, 4)] {
+            net.connect(a, b);
+        }
+        net
+    }
+
+    #[test]
+    fn edges_are_stored_once() {
+        let mut net = square();
+        assert_eq!(net.connect(1, 0), Some((0, false)));
+        assert_eq!(net.connect(2, 2), None);
+        assert_eq!(net.n_edges(), 5);
+        assert_eq!(net.find_edge(4, 3), Some(4));
+        assert!(net.disconnect(0, 1));
+        assert!(!net.disconnect(0, 1));
+        net.check_invariants().unwrap();
+    }
+
+    #[test]
+    fn node_removal_keeps_ids_dense() {
+        let mut net = square();
+        net.remove_node(1);
+        net.check_invariants().unwrap();
+        assert_eq!(net.n_nodes(), 4);
+        // Node 4 (pendant) took id 1.
+        assert_eq!(net.weights(1), &[-1.0, 1.0]);
+        assert!(net.find_edge(1, 3).is_some());
+        assert_eq!(net.n_edges(), 3);
+    }
+
+    #[test]
+    fn components_and_bridges() {
+        let mut net = square();
+        let mut scratch = BridgeScratch::default();
+        let pendant = net.find_edge(3, 4).unwrap();
+        assert!(net.is_bridge(pendant, &mut scratch));
+        let cycle = net.find_edge(0, 1).unwrap();
+        assert!(!net.is_bridge(cycle, &mut scratch));
+        assert_eq!(net.components().1, 1);
+        net.remove_edge(pendant);
+        let (label, count) = net.components();
+        assert_eq!(count, 2);
+        assert_ne!(label[4], label[0]);
+        assert_eq!(net.remove_isolated(), 1);
+        net.check_invariants().unwrap();
+        assert_eq!(net.n_nodes(), 4);
+    }
+
+    #[test]
+    fn retain_preserves_order() {
+        let mut net = square();
+        net.retain_nodes(&[true, false, true, true, true]);
+        net.check_invariants().unwrap();
+        assert_eq!(net.edge_pairs(), vec![(1, 2), (0, 2), (2, 3)]);
+    }
+
+    #[test]
+    fn random_churn_keeps_invariants() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(3);
+        let mut net = Network::new(3, vec![0, 2]);
+        for _ in 0..5000 {
+            let n = net.n_nodes();
+            match rng.random_range(0..6) {
+                0 | 1 => {
+                    let p: [f64; 3] = [rng.random(), rng.random(), rng.random()];
+                    net.add_node(&p, None);
+                }
+                2 | 3 if n >= 2 => {
+                    net.connect(rng.random_range(0..n), rng.random_range(0..n));
+                }
+                4 if net.n_edges() > 0 => net.remove_edge(rng.random_range(0..net.n_edges())),
+                5 if n > 0 => {
+                    let i = rng.random_range(0..n);
+                    if rng.random_bool(0.5) {
+                        net.remove_node(i);
+                    } else {
+                        net.move_toward(i, &[0.5, 0.5, 0.5], 0.3);
+                    }
+                }
+                _ => {}
+            }
+        }
+        net.check_invariants().unwrap();
+        assert!(net.n_nodes() > 100);
+    }
+}

@@ -1,0 +1,202 @@
+//! Measures of a trained map: validation error (thesis 6.1.2), Marsland's E1
+//! and E2 (thesis 5.3), and the training history (thesis Figures 34-36).
+
+use crate::index::{sq_dist, Index};
+use crate::layout::select_cols;
+use crate::normalize::MinMax;
+use crate::sampling::{rng, MotorBabbling};
+use crate::{Result, StragenError};
+use serde::{Deserialize, Serialize};
+
+/// Validation error in raw units of the group and in normalised units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Validation {
+    /// Mean distance to the nearest node, raw units of the group.
+    pub raw: f64,
+    /// The same in min-max normalised units of the data.
+    pub normalized: f64,
+}
+
+/// Training history: one row every `history_every` iterations.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct History {
+    /// Iteration of each record.
+    pub iteration: Vec<u64>,
+    /// Number of nodes.
+    pub nodes: Vec<u64>,
+    /// Number of edges.
+    pub edges: Vec<u64>,
+    /// Validation error (raw units of the validation group) on a fixed
+    /// validation stream seeded apart from training.
+    pub validation_error: Vec<f64>,
+    /// First iteration at which `max_nodes` stopped an insertion, if any.
+    pub capped_at: Option<u64>,
+}
+
+impl History {
+    /// Appends one record.
+    pub fn record(&mut self, iteration: usize, nodes: usize, edges: usize, error: f64) {
+        self.iteration.push(iteration as u64);
+        self.nodes.push(nodes as u64);
+        self.edges.push(edges as u64);
+        self.validation_error.push(error);
+    }
+}
+
+/// Rows drawn by `iterations` Motor-Babbling steps over the given columns
+/// (thesis 6.1.2: validation samples come from the MB procedure).
+pub fn babbling_rows(
+    data: &[f64],
+    dim: usize,
+    cols: &[usize],
+    iterations: usize,
+    q: usize,
+    seed: u64,
+) -> Vec<usize> {
+    let mut mb = MotorBabbling::new(select_cols(data, dim, cols), cols.len(), q);
+    let mut r = rng(seed);
+    (0..iterations).map(|_| mb.next(&mut r)).collect()
+}
+
+/// Mean distance from the given data rows to their nearest node, on columns
+/// `cols`, with the nearest node chosen on those same columns. `nodes` and
+/// `data` are row-major with `dim` columns, in the same units.
+pub fn mean_nearest_distance(
+    nodes: &[f64],
+    data: &[f64],
+    dim: usize,
+    cols: &[usize],
+    rows: &[usize],
+) -> f64 {
+    let mut index = Index::new(cols.len());
+    for node in select_cols(nodes, dim, cols).chunks_exact(cols.len()) {
+        index.push(node);
+    }
+    let mut q = vec![0.0; cols.len()];
+    let mut total = 0.0;
+    for &r in rows {
+        for (slot, &c) in q.iter_mut().zip(cols) {
+            *slot = data[r * dim + c];
+        }
+        if let Some((_, d2)) = index.nearest(&q) {
+            total += d2.sqrt();
+        }
+    }
+    total / rows.len().max(1) as f64
+}
+
+/// Validation error (thesis 6.1.2, DESIGN.md item 11): the mean distance from
+/// `iterations` Motor-Babbling samples of `data` to their nearest node, on
+/// columns `cols`; in raw units and in the data's min-max normalised units.
+#[allow(clippy::too_many_arguments)]
+pub fn validation_error(
+    nodes_raw: &[f64],
+    data_raw: &[f64],
+    dim: usize,
+    cols: &[usize],
+    iterations: usize,
+    q: usize,
+    seed: u64,
+) -> Result<Validation> {
+    if nodes_raw.is_empty() {
+        return Err(StragenError::EmptyData(
+            "the network has no node to validate".into(),
+        ));
+    }
+    if data_raw.is_empty() {
+        return Err(StragenError::EmptyData("validation data has no row".into()));
+    }
+    if iterations == 0 {
+        return Err(StragenError::param("iterations", 0, "at least 1"));
+    }
+    if q == 0 {
+        return Err(StragenError::param("q", 0, "at least 1"));
+    }
+    let rows = babbling_rows(data_raw, dim, cols, iterations, q, seed);
+    let raw = mean_nearest_distance(nodes_raw, data_raw, dim, cols, &rows);
+    let scale = MinMax::fit(data_raw, dim);
+    let normalized = mean_nearest_distance(
+        &scale.forward(nodes_raw),
+        &scale.forward(data_raw),
+        dim,
+        cols,
+        &rows,
+    );
+    Ok(Validation { raw, normalized })
+}
+
+/// Marsland's E1 (thesis 5.3): the sum over edges of the squared distance
+/// between the joined nodes, on columns `cols`.
+pub fn e1(nodes: &[f64], dim: usize, edges: &[(usize, usize)], cols: &[usize]) -> f64 {
+    edges
+        .iter()
+        .map(|&(a, b)| {
+            cols.iter()
+                .map(|&c| (nodes[a * dim + c] - nodes[b * dim + c]).powi(2))
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+/// Marsland's E2 (thesis 5.3): for each data row, the squared distances to
+/// every node weighted by a softmax of `-v` times those distances, summed.
+/// `v = inf` keeps only the winner: the sum of squared quantisation errors.
+pub fn e2(nodes: &[f64], data: &[f64], dim: usize, cols: &[usize], v: f64) -> f64 {
+    let node_cols = select_cols(nodes, dim, cols);
+    let k = cols.len();
+    let mut d2 = Vec::with_capacity(node_cols.len() / k.max(1));
+    let mut q = vec![0.0; k];
+    let mut total = 0.0;
+    for row in data.chunks_exact(dim) {
+        for (slot, &c) in q.iter_mut().zip(cols) {
+            *slot = row[c];
+        }
+        d2.clear();
+        d2.extend(node_cols.chunks_exact(k).map(|w| sq_dist(w, &q)));
+        let min = d2.iter().copied().fold(f64::INFINITY, f64::min);
+        if v.is_infinite() {
+            total += min;
+        } else {
+            // Softmax shifted by the minimum for stability.
+            let weights: Vec<f64> = d2.iter().map(|&d| (-v * (d - min)).exp()).collect();
+            let norm: f64 = weights.iter().sum();
+            total += d2.iter().zip(&weights).map(|(d, w)| d * w).sum::<f64>() / norm;
+        }
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn e1_and_e2_on_a_tiny_net() {
+        // Nodes at (0,0), (3,0), (0,4); edges 0-1 and 0-2.
+        let nodes = [0.0, 0.0, 3.0, 0.0, 0.0, 4.0];
+        assert_eq!(e1(&nodes, 2, &[(0, 1), (0, 2)], &[0, 1]), 9.0 + 16.0);
+        assert_eq!(e1(&nodes, 2, &[(1, 2)], &[0]), 9.0);
+        // Data at (1,0) and (0,3): winners at squared distances 1 and 1.
+        let data = [1.0, 0.0, 0.0, 3.0];
+        assert_eq!(e2(&nodes, &data, 2, &[0, 1], f64::INFINITY), 2.0);
+        // v = 0: plain mean of squared distances per row.
+        let row1 = (1.0 + 4.0 + 17.0) / 3.0;
+        let row2 = (9.0 + 18.0 + 1.0) / 3.0;
+        assert!((e2(&nodes, &data, 2, &[0, 1], 0.0) - (row1 + row2)).abs() < 1e-12);
+        // Large v approaches the winner-only value.
+        assert!((e2(&nodes, &data, 2, &[0, 1], 50.0) - 2.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn validation_error_is_zero_on_the_data_itself() {
+        let data: Vec<f64> = (0..40).map(|i| (i as f64 * 0.37).sin()).collect();
+        let v = validation_error(&data, &data, 2, &[0, 1], 100, 5, 1).unwrap();
+        assert_eq!(v.raw, 0.0);
+        assert_eq!(v.normalized, 0.0);
+        // One node at the origin: error = mean norm of the sampled rows.
+        let v = validation_error(&[0.0, 0.0], &[3.0, 4.0, 3.0, 4.0], 2, &[0, 1], 10, 2, 0).unwrap();
+        assert_eq!(v.raw, 5.0);
+        assert!(validation_error(&[], &data, 2, &[0], 10, 1, 0).is_err());
+        assert!(validation_error(&data, &data, 2, &[0], 0, 1, 0).is_err());
+    }
+}

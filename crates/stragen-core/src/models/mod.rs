@@ -1,0 +1,207 @@
+//! The learners: one trait shared by GNG, GWR and STRAGEN, one file a model.
+
+pub mod stragen;
+
+use crate::error::check_finite;
+use crate::graph::Network;
+use crate::layout::Layout;
+use crate::metrics::History;
+use crate::{Result, StragenError};
+
+/// Iterations between two progress reports (and Ctrl-C checks).
+pub const CHUNK: usize = 1000;
+
+/// Training data: raw rows and the layout of their columns, validated once.
+#[derive(Debug, Clone)]
+pub struct Data {
+    raw: Vec<f64>,
+    n: usize,
+    layout: Layout,
+}
+
+impl Data {
+    /// Validates row-major `raw` against `layout` (its column count), with at
+    /// least two rows and only finite values.
+    pub fn new(raw: Vec<f64>, layout: Layout) -> Result<Data> {
+        let dim = layout.dim();
+        if raw.len() % dim != 0 {
+            return Err(StragenError::Shape {
+                what: "data".into(),
+                got: format!("{} values", raw.len()),
+                expected: format!("rows of {dim} columns"),
+            });
+        }
+        let n = raw.len() / dim;
+        if n < 2 {
+            return Err(StragenError::EmptyData(format!(
+                "training needs at least 2 data rows, got {n}"
+            )));
+        }
+        check_finite("data", &raw, dim)?;
+        Ok(Data { raw, n, layout })
+    }
+
+    /// Raw rows, row-major.
+    pub fn raw(&self) -> &[f64] {
+        &self.raw
+    }
+
+    /// Number of rows.
+    pub fn n_rows(&self) -> usize {
+        self.n
+    }
+
+    /// Number of columns.
+    pub fn dim(&self) -> usize {
+        self.layout.dim()
+    }
+
+    /// The column groups.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+}
+
+/// Progress callback: called with (iterations done, iterations in all) every
+/// [`CHUNK`] iterations; returning `false` interrupts training.
+pub type Progress<'a> = &'a mut dyn FnMut(usize, usize) -> bool;
+
+/// What every model offers once trained.
+pub trait Learner {
+    /// Trains from scratch on `data` for `t_max` iterations (plus any phase
+    /// the model runs after training, such as pruning). On error or
+    /// interruption the model keeps its previous state.
+    fn fit(&mut self, data: &Data, t_max: usize, progress: Progress<'_>) -> Result<()>;
+
+    /// The trained network in the model's own (learning) units; `None` before `fit`.
+    fn network(&self) -> Option<&Network>;
+
+    /// Node weights in raw data units, row-major (`n_nodes * dim`).
+    fn nodes_raw(&self) -> Vec<f64>;
+
+    /// The layout of the data the model was trained on.
+    fn layout(&self) -> Option<&Layout>;
+
+    /// The training history.
+    fn history(&self) -> &History;
+}
+
+/// Any of the crate's models, for callers that hold one without knowing
+/// which (the Python binding, persistence).
+#[derive(Debug, Clone)]
+pub enum Model {
+    /// STRAGEN (thesis chapter 6).
+    Stragen(stragen::Stragen),
+}
+
+impl Model {
+    /// The model's kind, as a lower-case name.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Model::Stragen(_) => "stragen",
+        }
+    }
+
+    /// The model as a [`Learner`].
+    pub fn learner(&self) -> &dyn Learner {
+        match self {
+            Model::Stragen(m) => m,
+        }
+    }
+
+    /// The model as a mutable [`Learner`].
+    pub fn learner_mut(&mut self) -> &mut dyn Learner {
+        match self {
+            Model::Stragen(m) => m,
+        }
+    }
+
+    /// The group the model's validation error is measured on by default:
+    /// STRAGEN's neighbourhood group.
+    pub fn default_validation_group(&self) -> String {
+        match self {
+            Model::Stragen(m) => m.params().neighborhood.clone(),
+        }
+    }
+
+    /// Motor-Babbling candidates used by validation by default.
+    pub fn default_q(&self) -> usize {
+        match self {
+            Model::Stragen(m) => m.params().q,
+        }
+    }
+
+    /// What the off-line pruning phase removed (STRAGEN off-line only).
+    pub fn prune_report(&self) -> Option<crate::prune::PruneReport> {
+        match self {
+            Model::Stragen(m) => m.state().and_then(|s| s.prune),
+        }
+    }
+
+    /// The model's seed.
+    pub fn seed(&self) -> u64 {
+        match self {
+            Model::Stragen(m) => m.params().seed,
+        }
+    }
+
+    /// Validation error of the trained map on `data` (thesis 6.1.2), on the
+    /// columns of `group` (default: [`Model::default_validation_group`]).
+    pub fn validation_error(
+        &self,
+        data: &Data,
+        group: Option<&str>,
+        iterations: usize,
+        q: Option<usize>,
+        seed: Option<u64>,
+    ) -> Result<crate::metrics::Validation> {
+        let learner = self.learner();
+        let layout = learner.layout().ok_or_else(|| {
+            StragenError::EmptyData("the model is not trained yet: call fit first".into())
+        })?;
+        if layout.dim() != data.dim() {
+            return Err(StragenError::Shape {
+                what: "validation data".into(),
+                got: format!("{} columns", data.dim()),
+                expected: format!("{} columns, as the training data", layout.dim()),
+            });
+        }
+        let group = group.map_or_else(|| self.default_validation_group(), str::to_string);
+        let cols = layout.cols(&group)?;
+        crate::metrics::validation_error(
+            &learner.nodes_raw(),
+            data.raw(),
+            data.dim(),
+            &cols,
+            iterations,
+            q.unwrap_or_else(|| self.default_q()),
+            seed.unwrap_or(self.seed() ^ VALIDATION_STREAM),
+        )
+    }
+}
+
+/// Seed offset of `validation_error`'s default stream.
+const VALIDATION_STREAM: u64 = 0xD1B5_4A32_D192_ED03;
+
+/// Runs `total` iterations of `step` in chunks, reporting progress between
+/// chunks; `Err(Interrupted)` when the callback says stop.
+pub(crate) fn run_chunked(
+    total: usize,
+    offset: usize,
+    grand_total: usize,
+    progress: Progress<'_>,
+    mut step: impl FnMut(usize),
+) -> Result<()> {
+    let mut t = 0;
+    while t < total {
+        let end = (t + CHUNK).min(total);
+        for i in t..end {
+            step(i);
+        }
+        t = end;
+        if !progress(offset + t, grand_total) {
+            return Err(StragenError::Interrupted);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,576 @@
+//! STRAGEN, the State Trajectory Generator (Benante 2008; thesis chapter 6):
+//! training with Motor Babbling (6.2.1), on-line pruning (6.3.1) or the
+//! off-line pruning phase (6.2.2).
+
+use super::{run_chunked, Data, Learner, Progress};
+use crate::graph::Network;
+use crate::layout::{select_cols, Layout};
+use crate::metrics::{babbling_rows, mean_nearest_distance, History};
+use crate::normalize::MinMax;
+use crate::prune::{prune_offline, PruneReport};
+use crate::sampling::{below, rng, MotorBabbling};
+use crate::{Result, StragenError};
+use serde::{Deserialize, Serialize};
+
+/// STRAGEN's parameters. Build with `StragenParams { p: 0.02, ..Default::default() }`
+/// and let [`Stragen::new`] validate them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StragenParams {
+    /// Neighbourhood criterion eta: the group used for the nearest-two search
+    /// and edge lengths (thesis 6.1). Default `"effector"` (thesis 7.1, DE).
+    pub neighborhood: String,
+    /// Activity criterion zeta: one subgroup per group, each with its own
+    /// threshold (thesis 6.1, Table 6). Default `["effector"]`.
+    pub activity: Vec<String>,
+    /// P: a node is inserted when the winner is farther than `p * sqrt(D_k)`
+    /// from the sample in some subgroup k (normalised units; DESIGN.md item 3).
+    /// Default 0.022, calibrated on thesis Table 7 (see the README).
+    pub p: f64,
+    /// Q: Motor-Babbling candidates a draw. Default 100 (thesis 7.1).
+    pub q: usize,
+    /// Learning rate eps_b. Default 0.2 (thesis symbol table).
+    pub eps_b: f64,
+    /// Final learning-rate factor alpha_f. Default 0.1 (thesis 7.1).
+    pub alpha_f: f64,
+    /// sigma_f, the wins after which the rate stops decaying. `None`: 2 t_max / L
+    /// (thesis 7.1).
+    pub sigma_f: Option<f64>,
+    /// On-line pruning during training (6.3.1); `false` runs the off-line
+    /// pruning phase after training (6.2.2). Default `true`.
+    pub online: bool,
+    /// Motor-Babbling draws of the off-line pruning phase. `None`: t_max
+    /// (thesis 7.2: pruning runs as long as training).
+    pub prune_iterations: Option<usize>,
+    /// Cap on the number of nodes; once reached the winner adapts instead.
+    /// `None`: no cap.
+    pub max_nodes: Option<usize>,
+    /// Iterations between history records; 0 disables the history. Default 500.
+    pub history_every: usize,
+    /// Motor-Babbling samples of the validation error in each history record.
+    /// Default 1000.
+    pub history_samples: usize,
+    /// omega in the on-line pruning threshold chi = mean + omega * std.
+    /// Default 1.5 (thesis 6.3.1).
+    pub omega: f64,
+    /// Seed of the random generator. Default 0.
+    pub seed: u64,
+}
+
+impl Default for StragenParams {
+    fn default() -> Self {
+        StragenParams {
+            neighborhood: "effector".into(),
+            activity: vec!["effector".into()],
+            p: 0.022,
+            q: 100,
+            eps_b: 0.2,
+            alpha_f: 0.1,
+            sigma_f: None,
+            online: true,
+            prune_iterations: None,
+            max_nodes: None,
+            history_every: 500,
+            history_samples: 1000,
+            omega: 1.5,
+            seed: 0,
+        }
+    }
+}
+
+impl StragenParams {
+    /// Checks every parameter's range.
+    pub fn validate(&self) -> Result<()> {
+        if self.neighborhood.is_empty() {
+            return Err(StragenError::param("neighborhood", "\"\"", "a group name"));
+        }
+        if self.activity.is_empty() {
+            return Err(StragenError::param("activity", "[]", "at least one group"));
+        }
+        if !(self.p.is_finite() && self.p > 0.0) {
+            return Err(StragenError::param("p", self.p, "a finite number > 0"));
+        }
+        if self.q < 1 {
+            return Err(StragenError::param("q", self.q, "at least 1"));
+        }
+        if !(self.eps_b > 0.0 && self.eps_b <= 1.0) {
+            return Err(StragenError::param("eps_b", self.eps_b, "in (0, 1]"));
+        }
+        if !(self.alpha_f > 0.0 && self.alpha_f <= 1.0) {
+            return Err(StragenError::param("alpha_f", self.alpha_f, "in (0, 1]"));
+        }
+        if let Some(s) = self.sigma_f {
+            if !(s.is_finite() && s > 0.0) {
+                return Err(StragenError::param("sigma_f", s, "a finite number > 0"));
+            }
+        }
+        if let Some(m) = self.max_nodes {
+            if m < 2 {
+                return Err(StragenError::param("max_nodes", m, "at least 2"));
+            }
+        }
+        if self.history_every > 0 && self.history_samples == 0 {
+            return Err(StragenError::param("history_samples", 0, "at least 1"));
+        }
+        if !(self.omega.is_finite() && self.omega >= 0.0) {
+            return Err(StragenError::param(
+                "omega",
+                self.omega,
+                "a finite number >= 0",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A trained STRAGEN map.
+#[derive(Debug, Clone)]
+pub struct StragenState {
+    /// The data layout.
+    pub layout: Layout,
+    /// The normalisation fitted on the training data.
+    pub scale: MinMax,
+    /// The network, in normalised units.
+    pub network: Network,
+    /// Training history.
+    pub history: History,
+    /// What the off-line pruning phase removed (off-line only).
+    pub prune: Option<PruneReport>,
+}
+
+/// The STRAGEN model.
+#[derive(Debug, Clone)]
+pub struct Stragen {
+    params: StragenParams,
+    state: Option<StragenState>,
+    empty_history: History,
+}
+
+/// One activity subgroup: its columns and insertion distance.
+#[derive(Debug, Clone)]
+struct Subgroup {
+    cols: Vec<usize>,
+    threshold: f64,
+}
+
+impl Stragen {
+    /// A model with validated parameters.
+    pub fn new(params: StragenParams) -> Result<Stragen> {
+        params.validate()?;
+        Ok(Stragen {
+            params,
+            state: None,
+            empty_history: History::default(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &StragenParams {
+        &self.params
+    }
+
+    /// The trained state, if any.
+    pub fn state(&self) -> Option<&StragenState> {
+        self.state.as_ref()
+    }
+
+    /// Restores a trained state (used when loading a saved model).
+    pub fn set_state(&mut self, state: StragenState) {
+        self.state = Some(state);
+    }
+
+    /// Trains with the naive nearest-two scan instead of the index (the
+    /// twin the tests compare against).
+    pub fn fit_brute_force(&mut self, data: &Data, t_max: usize) -> Result<()> {
+        let state = train(&self.params, data, t_max, true, &mut |_, _| true)?;
+        self.state = Some(state);
+        Ok(())
+    }
+}
+
+impl Learner for Stragen {
+    fn fit(&mut self, data: &Data, t_max: usize, progress: Progress<'_>) -> Result<()> {
+        let state = train(&self.params, data, t_max, false, progress)?;
+        self.state = Some(state);
+        Ok(())
+    }
+
+    fn network(&self) -> Option<&Network> {
+        self.state.as_ref().map(|s| &s.network)
+    }
+
+    fn nodes_raw(&self) -> Vec<f64> {
+        self.state
+            .as_ref()
+            .map(|s| s.scale.inverse(s.network.all_weights()))
+            .unwrap_or_default()
+    }
+
+    fn layout(&self) -> Option<&Layout> {
+        self.state.as_ref().map(|s| &s.layout)
+    }
+
+    fn history(&self) -> &History {
+        self.state
+            .as_ref()
+            .map_or(&self.empty_history, |s| &s.history)
+    }
+}
+
+/// Seed offset of the history's validation stream, so recording never
+/// changes training.
+const HISTORY_STREAM: u64 = 0x9E37_79B9_7F4A_7C15;
+
+fn train(
+    params: &StragenParams,
+    data: &Data,
+    t_max: usize,
+    brute_force: bool,
+    progress: Progress<'_>,
+) -> Result<StragenState> {
+    let layout = data.layout().clone();
+    let dim = layout.dim();
+    let eta = layout.cols(&params.neighborhood)?;
+    let subgroups: Vec<Subgroup> = params
+        .activity
+        .iter()
+        .map(|g| {
+            let cols = layout.cols(g)?;
+            let threshold = params.p * (cols.len() as f64).sqrt();
+            Ok(Subgroup { cols, threshold })
+        })
+        .collect::<Result<_>>()?;
+
+    let scale = MinMax::fit(data.raw(), dim);
+    let norm = scale.forward(data.raw());
+    let n_rows = data.n_rows();
+    let eta_rows = select_cols(&norm, dim, &eta);
+    let mut mb = MotorBabbling::new(eta_rows.clone(), eta.len(), params.q);
+    let mut r = rng(params.seed);
+
+    let mut net = if brute_force {
+        Network::new_brute_force(dim, eta.clone())
+    } else {
+        Network::new(dim, eta.clone())
+    };
+    // Two random, distinct samples (thesis 6.1.3).
+    let first = below(&mut r, n_rows);
+    let second = (first + 1 + below(&mut r, n_rows - 1)) % n_rows;
+    for row in [first, second] {
+        net.add_node(&norm[row * dim..(row + 1) * dim], Some(row));
+    }
+    net.connect(0, 1);
+
+    let sigma_f = params
+        .sigma_f
+        .unwrap_or(2.0 * t_max as f64 / n_rows as f64)
+        .max(f64::MIN_POSITIVE);
+    let history_rows = if params.history_every > 0 {
+        babbling_rows(
+            &norm,
+            dim,
+            &eta,
+            params.history_samples,
+            params.q,
+            params.seed ^ HISTORY_STREAM,
+        )
+    } else {
+        Vec::new()
+    };
+
+    let mut trainer = Trainer {
+        params,
+        subgroups: &subgroups,
+        sigma_f,
+        net,
+        history: History::default(),
+        eta_q: vec![0.0; eta.len()],
+        lengths: Vec::new(),
+        cut: Vec::new(),
+    };
+    let grand_total = t_max
+        + if params.online {
+            0
+        } else {
+            params.prune_iterations.unwrap_or(t_max)
+        };
+    run_chunked(t_max, 0, grand_total, progress, |t| {
+        let row = mb.next(&mut r);
+        trainer.step(&norm[row * dim..(row + 1) * dim], row, t);
+        let done = t + 1;
+        if params.history_every > 0 && (done % params.history_every == 0 || done == t_max) {
+            let err = history_error(&trainer.net, &scale, data, &eta, &history_rows);
+            let net = &trainer.net;
+            trainer
+                .history
+                .record(done, net.n_nodes(), net.n_edges(), err);
+        }
+    })?;
+
+    let Trainer {
+        mut net, history, ..
+    } = trainer;
+    let prune = if params.online {
+        None
+    } else {
+        let iterations = params.prune_iterations.unwrap_or(t_max);
+        let report = prune_offline(
+            &mut net,
+            &mut mb,
+            &eta_rows,
+            &mut r,
+            iterations,
+            t_max,
+            grand_total,
+            progress,
+        )?;
+        Some(report)
+    };
+    Ok(StragenState {
+        layout,
+        scale,
+        network: net,
+        history,
+        prune,
+    })
+}
+
+/// Validation error of the current net in raw units of the eta group.
+fn history_error(net: &Network, scale: &MinMax, data: &Data, eta: &[usize], rows: &[usize]) -> f64 {
+    let nodes = scale.inverse(net.all_weights());
+    mean_nearest_distance(&nodes, data.raw(), data.dim(), eta, rows)
+}
+
+/// The training loop's state and scratch space.
+struct Trainer<'a> {
+    params: &'a StragenParams,
+    subgroups: &'a [Subgroup],
+    sigma_f: f64,
+    net: Network,
+    history: History,
+    eta_q: Vec<f64>,
+    lengths: Vec<f64>,
+    cut: Vec<usize>,
+}
+
+impl Trainer<'_> {
+    /// One training iteration on normalised sample `xi` (data row `row`):
+    /// thesis 6.2.1 steps 2-7, then 6.3.1 steps 8-10 when on-line.
+    fn step(&mut self, xi: &[f64], row: usize, t: usize) {
+        let net = &mut self.net;
+        for (slot, &c) in self.eta_q.iter_mut().zip(net.eta()) {
+            *slot = xi[c];
+        }
+        let Some(nt) = net.nearest_two(&self.eta_q) else {
+            return;
+        };
+        let (s1, s2) = (nt.first, nt.second);
+        net.wins[s1] += 1;
+        net.connect(s1, s2);
+
+        let w1 = net.weights(s1);
+        let far = self.subgroups.iter().any(|g| {
+            let d2: f64 = g.cols.iter().map(|&c| (xi[c] - w1[c]).powi(2)).sum();
+            d2 > g.threshold * g.threshold
+        });
+        let capped = self.params.max_nodes.is_some_and(|m| net.n_nodes() >= m);
+        if far && capped && self.history.capped_at.is_none() {
+            self.history.capped_at = Some(t as u64 + 1);
+        }
+        if far && !capped {
+            let s3 = net.add_node(xi, Some(row));
+            net.disconnect(s1, s2);
+            // Keep the two shortest sides of the triangle s1, s2, s3.
+            let mut sides = [
+                (net.eta_dist(s3, s1), s3, s1),
+                (net.eta_dist(s3, s2), s3, s2),
+                (net.eta_dist(s1, s2), s1, s2),
+            ];
+            sides.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for &(_, a, b) in &sides[..2] {
+                net.connect(a, b);
+            }
+        } else {
+            let sigma = net.wins[s1] as f64;
+            let p = self.params;
+            let rho = if sigma <= self.sigma_f {
+                p.eps_b * p.alpha_f.powf(sigma / self.sigma_f)
+            } else {
+                p.eps_b * p.alpha_f
+            };
+            net.move_toward(s1, xi, rho);
+        }
+        if self.params.online {
+            self.prune_online(s1);
+        }
+    }
+
+    /// Thesis 6.3.1 steps 8-10 (DESIGN.md item 8): when the winner has more
+    /// than two neighbours, cut its edges longer than chi = mean + omega *
+    /// (sample) std, then remove the neighbours left isolated.
+    fn prune_online(&mut self, s1: usize) {
+        let net = &mut self.net;
+        let k = net.degree(s1);
+        if k <= 2 {
+            return;
+        }
+        self.lengths.clear();
+        for &(n, _) in net.adjacency(s1) {
+            self.lengths.push(net.eta_dist(s1, n as usize));
+        }
+        let mean = self.lengths.iter().sum::<f64>() / k as f64;
+        let var = self.lengths.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (k - 1) as f64;
+        let chi = mean + self.params.omega * var.sqrt();
+        self.cut.clear();
+        for (&(n, _), &d) in net.adjacency(s1).iter().zip(&self.lengths) {
+            if d > chi {
+                self.cut.push(n as usize);
+            }
+        }
+        if self.cut.is_empty() {
+            return;
+        }
+        for &n in &self.cut {
+            net.disconnect(s1, n);
+        }
+        // Remove the isolated ones, highest id first so swap-remove never
+        // moves a node that is still to be removed.
+        self.cut.retain(|&n| net.degree(n) == 0);
+        self.cut.sort_unstable_by(|a, b| b.cmp(a));
+        for &n in &self.cut {
+            net.remove_node(n);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::Group;
+
+    fn ring_data(n: usize) -> Data {
+        // Points on an annulus, columns (x, y, angle).
+        let mut raw = Vec::new();
+        let mut r = rng(9);
+        for _ in 0..n {
+            let a = crate::sampling::unit(&mut r) * std::f64::consts::TAU;
+            let rad = 1.0 + crate::sampling::unit(&mut r);
+            raw.extend([rad * a.cos(), rad * a.sin(), a]);
+        }
+        let layout = Layout::new(
+            3,
+            vec![
+                Group {
+                    name: "effector".into(),
+                    cols: vec![0, 1],
+                },
+                Group {
+                    name: "angles".into(),
+                    cols: vec![2],
+                },
+            ],
+        )
+        .unwrap();
+        Data::new(raw, layout).unwrap()
+    }
+
+    /// The chi rule with k = 3 never cuts; with k = 5 it can (DESIGN.md item 8).
+    #[test]
+    fn chi_rule_needs_five_neighbours() {
+        let params = StragenParams::default();
+        let subgroups = [];
+        for (k, expect_cut) in [(3usize, false), (5, true)] {
+            let mut net = Network::new(2, vec![0, 1]);
+            net.add_node(&[0.0, 0.0], None);
+            // k - 1 short edges and one very long one.
+            for i in 0..k - 1 {
+                let a = i as f64;
+                net.add_node(&[a.cos() * 0.1, a.sin() * 0.1], None);
+                net.connect(0, i + 1);
+            }
+            net.add_node(&[100.0, 0.0], None);
+            net.connect(0, k);
+            let mut tr = Trainer {
+                params: &params,
+                subgroups: &subgroups,
+                sigma_f: 1.0,
+                net,
+                history: History::default(),
+                eta_q: vec![0.0; 2],
+                lengths: Vec::new(),
+                cut: Vec::new(),
+            };
+            tr.prune_online(0);
+            let cut = tr.net.n_nodes() == k;
+            assert_eq!(cut, expect_cut, "k = {k}");
+            tr.net.check_invariants().unwrap();
+        }
+    }
+
+    #[test]
+    fn trains_and_keeps_invariants() {
+        let data = ring_data(2000);
+        for online in [true, false] {
+            let mut m = Stragen::new(StragenParams {
+                online,
+                p: 0.05,
+                ..Default::default()
+            })
+            .unwrap();
+            m.fit(&data, 8000, &mut |_, _| true).unwrap();
+            let net = m.network().unwrap();
+            net.check_invariants().unwrap();
+            assert!(net.n_nodes() > 20, "{} nodes", net.n_nodes());
+            assert!((0..net.n_nodes()).all(|i| net.degree(i) > 0));
+            assert_eq!(m.history().iteration.len(), 16);
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_refused() {
+        let bad = [
+            StragenParams {
+                p: 0.0,
+                ..Default::default()
+            },
+            StragenParams {
+                p: f64::NAN,
+                ..Default::default()
+            },
+            StragenParams {
+                q: 0,
+                ..Default::default()
+            },
+            StragenParams {
+                eps_b: 1.5,
+                ..Default::default()
+            },
+            StragenParams {
+                alpha_f: 0.0,
+                ..Default::default()
+            },
+            StragenParams {
+                max_nodes: Some(1),
+                ..Default::default()
+            },
+            StragenParams {
+                activity: vec![],
+                ..Default::default()
+            },
+            StragenParams {
+                sigma_f: Some(-1.0),
+                ..Default::default()
+            },
+        ];
+        for p in bad {
+            assert!(Stragen::new(p).is_err());
+        }
+        let data = ring_data(50);
+        let mut m = Stragen::new(StragenParams {
+            neighborhood: "wrist".into(),
+            ..Default::default()
+        })
+        .unwrap();
+        let err = m.fit(&data, 10, &mut |_, _| true).unwrap_err();
+        assert!(matches!(err, StragenError::UnknownGroup { .. }));
+    }
+}

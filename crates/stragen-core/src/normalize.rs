@@ -1,0 +1,77 @@
+//! Min-max normalisation per column (thesis 6.1) and its inverse.
+
+use serde::{Deserialize, Serialize};
+
+/// Per-column minimum and span of the training data. A constant column has
+/// span 0 and maps to 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MinMax {
+    /// Column minima.
+    pub lo: Vec<f64>,
+    /// Column spans (max - min).
+    pub span: Vec<f64>,
+}
+
+impl MinMax {
+    /// Fits the column ranges of row-major `data` with `dim` columns.
+    pub fn fit(data: &[f64], dim: usize) -> MinMax {
+        let (lo, hi) = crate::index::bounding_box(data, dim);
+        let span = lo.iter().zip(&hi).map(|(a, b)| b - a).collect();
+        MinMax { lo, span }
+    }
+
+    /// The identity map for `dim` columns (models that learn in raw units).
+    pub fn identity(dim: usize) -> MinMax {
+        MinMax {
+            lo: vec![0.0; dim],
+            span: vec![1.0; dim],
+        }
+    }
+
+    /// Number of columns.
+    pub fn dim(&self) -> usize {
+        self.lo.len()
+    }
+
+    /// Normalises one value of column `c`.
+    #[inline]
+    pub fn forward_value(&self, c: usize, x: f64) -> f64 {
+        let s = self.span[c];
+        if s > 0.0 {
+            (x - self.lo[c]) / s
+        } else {
+            0.0
+        }
+    }
+
+    /// Normalises row-major `data` into a new buffer.
+    pub fn forward(&self, data: &[f64]) -> Vec<f64> {
+        let dim = self.dim();
+        data.iter()
+            .enumerate()
+            .map(|(i, &x)| self.forward_value(i % dim, x))
+            .collect()
+    }
+
+    /// Maps normalised row-major `data` back to raw units.
+    pub fn inverse(&self, data: &[f64]) -> Vec<f64> {
+        let dim = self.dim();
+        data.iter()
+            .enumerate()
+            .map(|(i, &x)| x * self.span[i % dim] + self.lo[i % dim])
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_and_constant_column() {
+        let data = [0.0, 5.0, 1.0, 10.0, 5.0, 1.0];
+        let m = MinMax::fit(&data, 3);
+        assert_eq!(m.forward(&data), vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+        assert_eq!(m.inverse(&m.forward(&data)), data.to_vec());
+    }
+}

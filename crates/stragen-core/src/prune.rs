@@ -1,0 +1,90 @@
+//! STRAGEN's off-line pruning phase (thesis 6.2.2, DESIGN.md item 9).
+
+use crate::graph::{BridgeScratch, Network};
+use crate::models::{run_chunked, Progress};
+use crate::sampling::{MotorBabbling, Rng};
+use crate::Result;
+use serde::{Deserialize, Serialize};
+
+/// What the pruning phase removed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PruneReport {
+    /// Motor-Babbling draws presented.
+    pub draws: usize,
+    /// Nodes removed because they never won.
+    pub never_won: usize,
+    /// Unused edges deleted.
+    pub unused_edges: usize,
+    /// Unused edges kept because deleting them would split their component.
+    pub kept_bridges: usize,
+    /// Nodes removed because they were left isolated.
+    pub isolated: usize,
+}
+
+/// Runs the pruning phase for `iterations` Motor-Babbling draws on `net`
+/// (normalised units; `eta_rows` are the data's eta columns, row-major):
+/// nodes that never won are removed first; then every edge that never joined
+/// a winner and its second is deleted, in edge-id order, unless that splits
+/// its component; then isolated nodes go. Progress is reported as
+/// `offset + draws` of `grand_total`.
+#[allow(clippy::too_many_arguments)]
+pub fn prune_offline(
+    net: &mut Network,
+    mb: &mut MotorBabbling,
+    eta_rows: &[f64],
+    rng: &mut Rng,
+    iterations: usize,
+    offset: usize,
+    grand_total: usize,
+    progress: Progress<'_>,
+) -> Result<PruneReport> {
+    let k = net.eta().len();
+    let mut won = vec![false; net.n_nodes()];
+    let mut used = vec![false; net.n_edges()];
+    run_chunked(iterations, offset, grand_total, progress, |_| {
+        let row = mb.next(rng);
+        if let Some(nt) = net.nearest_two(&eta_rows[row * k..(row + 1) * k]) {
+            won[nt.first] = true;
+            if let Some(e) = net.find_edge(nt.first, nt.second) {
+                used[e] = true;
+            }
+        }
+    })?;
+    let mut report = PruneReport {
+        draws: iterations,
+        never_won: won.iter().filter(|w| !**w).count(),
+        ..PruneReport::default()
+    };
+
+    // Surviving edges keep their relative order through retain_nodes, so
+    // the used flags can follow them.
+    let used_after: Vec<bool> = net
+        .edges()
+        .iter()
+        .zip(&used)
+        .filter(|(e, _)| won[e.a as usize] && won[e.b as usize])
+        .map(|(_, &u)| u)
+        .collect();
+    net.retain_nodes(&won);
+    let unused: Vec<(usize, usize)> = net
+        .edge_pairs()
+        .into_iter()
+        .zip(&used_after)
+        .filter(|(_, u)| !**u)
+        .map(|(pair, _)| pair)
+        .collect();
+    let mut scratch = BridgeScratch::default();
+    for (a, b) in unused {
+        let Some(e) = net.find_edge(a, b) else {
+            continue;
+        };
+        if net.is_bridge(e, &mut scratch) {
+            report.kept_bridges += 1;
+        } else {
+            net.remove_edge(e);
+            report.unused_edges += 1;
+        }
+    }
+    report.isolated = net.remove_isolated();
+    Ok(report)
+}

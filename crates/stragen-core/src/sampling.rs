@@ -1,0 +1,178 @@
+//! The order in which training samples are presented: uniform random order
+//! (GNG, GWR) and Motor Babbling (STRAGEN, thesis 6.1.1).
+//!
+//! This file names the one random generator of the crate.
+
+use rand::{RngCore, SeedableRng};
+
+/// The crate's random generator: xoshiro256++, fast and seedable.
+pub type Rng = rand_xoshiro::Xoshiro256PlusPlus;
+
+/// A generator from a seed.
+pub fn rng(seed: u64) -> Rng {
+    Rng::seed_from_u64(seed)
+}
+
+/// A uniform integer in `0..n` (`n > 0`) by one multiply (Lemire's method
+/// without the rejection step: the bias is below n / 2^64).
+#[inline(always)]
+pub fn below(rng: &mut Rng, n: usize) -> usize {
+    ((rng.next_u64() as u128 * n as u128) >> 64) as usize
+}
+
+/// A uniform float in `[0, 1)`.
+#[inline(always)]
+pub fn unit(rng: &mut Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Samples presented in uniform random order, with replacement.
+#[derive(Debug, Clone)]
+pub struct RandomOrder {
+    n: usize,
+}
+
+impl RandomOrder {
+    /// A sampler over `n > 0` rows.
+    pub fn new(n: usize) -> RandomOrder {
+        RandomOrder { n }
+    }
+
+    /// The next row.
+    #[inline]
+    pub fn next(&mut self, rng: &mut Rng) -> usize {
+        below(rng, self.n)
+    }
+}
+
+/// Motor Babbling (thesis 6.1.1, DESIGN.md item 6): samples are drawn without
+/// replacement; after the first (random) one, each draw takes `q` random
+/// candidates from the pool of samples not yet presented and returns the one
+/// nearest the previous sample on the eta columns. When the pool is empty it
+/// is refilled and babbling goes on from the last sample.
+#[derive(Debug, Clone)]
+pub struct MotorBabbling {
+    /// Eta columns of every sample, row-major (`k` columns).
+    eta: Vec<f64>,
+    k: usize,
+    n: usize,
+    q: usize,
+    pool: Vec<u32>,
+    last: Option<usize>,
+}
+
+impl MotorBabbling {
+    /// A sampler over the rows of `eta` (row-major, `k` columns, at least
+    /// one row) with `q >= 1` candidates a draw.
+    pub fn new(eta: Vec<f64>, k: usize, q: usize) -> MotorBabbling {
+        let n = eta.len() / k.max(1);
+        MotorBabbling {
+            eta,
+            k,
+            n,
+            q: q.max(1),
+            pool: (0..n as u32).collect(),
+            last: None,
+        }
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether there is no row.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The next row.
+    pub fn next(&mut self, rng: &mut Rng) -> usize {
+        if self.pool.is_empty() {
+            self.pool.extend(0..self.n as u32);
+        }
+        let m = self.pool.len();
+        let pos = match self.last {
+            None => below(rng, m),
+            Some(prev) => {
+                let k = self.k;
+                let p = &self.eta[prev * k..prev * k + k];
+                let mut best_pos = 0;
+                let mut best_d = f64::INFINITY;
+                if m <= self.q {
+                    // Fewer left than candidates: consider them all.
+                    for (pos, &row) in self.pool.iter().enumerate() {
+                        let d = sq(&self.eta, k, row as usize, p);
+                        if d < best_d {
+                            best_d = d;
+                            best_pos = pos;
+                        }
+                    }
+                } else {
+                    for _ in 0..self.q {
+                        let pos = below(rng, m);
+                        let d = sq(&self.eta, k, self.pool[pos] as usize, p);
+                        if d < best_d {
+                            best_d = d;
+                            best_pos = pos;
+                        }
+                    }
+                }
+                best_pos
+            }
+        };
+        let row = self.pool.swap_remove(pos) as usize;
+        self.last = Some(row);
+        row
+    }
+}
+
+#[inline(always)]
+fn sq(eta: &[f64], k: usize, row: usize, p: &[f64]) -> f64 {
+    crate::index::sq_dist(&eta[row * k..row * k + k], p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn babbling_presents_every_sample_once_per_pass() {
+        let eta: Vec<f64> = (0..500).map(|i| (i as f64).sin()).collect();
+        let mut mb = MotorBabbling::new(eta, 2, 10);
+        let mut r = rng(1);
+        for _pass in 0..3 {
+            let mut seen: Vec<usize> = (0..250).map(|_| mb.next(&mut r)).collect();
+            seen.sort_unstable();
+            assert_eq!(seen, (0..250).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn babbling_walks_to_near_samples() {
+        // A line of points: with many candidates each step is short.
+        let eta: Vec<f64> = (0..1000).map(|i| i as f64).collect();
+        let mut mb = MotorBabbling::new(eta, 1, 200);
+        let mut r = rng(2);
+        let mut prev = mb.next(&mut r) as f64;
+        let mut total = 0.0;
+        for _ in 0..500 {
+            let x = mb.next(&mut r) as f64;
+            total += (x - prev).abs();
+            prev = x;
+        }
+        // Uniform random order would average ~333 a step.
+        assert!(total / 500.0 < 20.0, "mean step {}", total / 500.0);
+    }
+
+    #[test]
+    fn below_is_in_range_and_uniformish() {
+        let mut r = rng(3);
+        let mut counts = [0usize; 7];
+        for _ in 0..70_000 {
+            counts[below(&mut r, 7)] += 1;
+        }
+        assert!(counts.iter().all(|&c| (9_000..11_000).contains(&c)));
+        assert!((0..1000).all(|_| (0.0..1.0).contains(&unit(&mut r))));
+    }
+}

@@ -1,0 +1,35 @@
+//! numpy <-> Rust buffer conversion.
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
+use pyo3::prelude::*;
+
+/// Copies a 2-D float64 array into a row-major buffer, with its shape.
+pub fn rows(array: &PyReadonlyArray2<'_, f64>) -> (Vec<f64>, usize, usize) {
+    let view = array.as_array();
+    let (n, d) = view.dim();
+    let data = match view.as_slice() {
+        Some(s) => s.to_vec(),
+        None => view.iter().copied().collect(),
+    };
+    (data, n, d)
+}
+
+/// A fresh `(n, d)` float64 array moved from a row-major buffer.
+pub fn matrix<'py>(py: Python<'py>, data: Vec<f64>, d: usize) -> Bound<'py, PyArray2<f64>> {
+    let n = if d == 0 { 0 } else { data.len() / d };
+    Array2::from_shape_vec((n, d), data)
+        .unwrap_or_else(|_| Array2::zeros((0, d)))
+        .into_pyarray(py)
+}
+
+/// A fresh `(m, 2)` int64 array of index pairs.
+pub fn pairs<'py>(py: Python<'py>, pairs: &[(usize, usize)]) -> Bound<'py, PyArray2<i64>> {
+    let flat: Vec<i64> = pairs
+        .iter()
+        .flat_map(|&(a, b)| [a as i64, b as i64])
+        .collect();
+    Array2::from_shape_vec((pairs.len(), 2), flat)
+        .unwrap_or_else(|_| Array2::zeros((0, 2)))
+        .into_pyarray(py)
+}

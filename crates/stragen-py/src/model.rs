@@ -1,0 +1,327 @@
+//! The native model class: one Python type over the core's `Model` enum.
+
+use crate::arrays::{matrix, pairs, rows};
+use crate::errors::to_py;
+use numpy::{IntoPyArray, PyReadonlyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use stragen_core::layout::{Group, Layout};
+use stragen_core::models::stragen::{Stragen, StragenParams};
+use stragen_core::models::{Data, Model};
+use stragen_core::StragenError;
+
+/// A non-negative integer argument, refused with a ValueError naming it.
+pub fn count(name: &str, value: i64) -> PyResult<usize> {
+    usize::try_from(value).map_err(|_| to_py(StragenError::param(name, value, "an integer >= 0")))
+}
+
+/// A seed: any integer in 0..2^64.
+fn seed(value: Option<i128>) -> PyResult<Option<u64>> {
+    value
+        .map(|v| {
+            u64::try_from(v)
+                .map_err(|_| to_py(StragenError::param("seed", v, "an integer in [0, 2**64)")))
+        })
+        .transpose()
+}
+
+/// Validated training data from an array and `[(group, columns)]`.
+pub fn data(points: PyReadonlyArray2<'_, f64>, groups: Vec<(String, Vec<i64>)>) -> PyResult<Data> {
+    let (raw, _n, d) = rows(&points);
+    let groups = groups
+        .into_iter()
+        .map(|(name, cols)| {
+            let cols = cols
+                .into_iter()
+                .map(|c| {
+                    usize::try_from(c).map_err(|_| {
+                        StragenError::Layout(format!("group {name:?} names column {c}"))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(Group { name, cols })
+        })
+        .collect::<Result<Vec<_>, StragenError>>()
+        .map_err(to_py)?;
+    let layout = Layout::new(d, groups).map_err(to_py)?;
+    Data::new(raw, layout).map_err(to_py)
+}
+
+/// A trained or untrained network of any kind (STRAGEN, GNG, GWR).
+#[pyclass(module = "stragen._core", name = "Model")]
+pub struct PyModel {
+    pub inner: Model,
+}
+
+#[pymethods]
+impl PyModel {
+    /// A STRAGEN model; `None` means the core's default for that parameter.
+    #[staticmethod]
+    #[pyo3(signature = (*, neighborhood=None, activity=None, p=None, q=None, eps_b=None, alpha_f=None,
+                        sigma_f=None, online=None, prune_iterations=None, max_nodes=None,
+                        history_every=None, history_samples=None, omega=None, seed=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn stragen(
+        neighborhood: Option<String>,
+        activity: Option<Vec<String>>,
+        p: Option<f64>,
+        q: Option<i64>,
+        eps_b: Option<f64>,
+        alpha_f: Option<f64>,
+        sigma_f: Option<f64>,
+        online: Option<bool>,
+        prune_iterations: Option<i64>,
+        max_nodes: Option<i64>,
+        history_every: Option<i64>,
+        history_samples: Option<i64>,
+        omega: Option<f64>,
+        seed: Option<i128>,
+    ) -> PyResult<PyModel> {
+        let d = StragenParams::default();
+        let params = StragenParams {
+            neighborhood: neighborhood.unwrap_or(d.neighborhood),
+            activity: activity.unwrap_or(d.activity),
+            p: p.unwrap_or(d.p),
+            q: q.map(|v| count("q", v)).transpose()?.unwrap_or(d.q),
+            eps_b: eps_b.unwrap_or(d.eps_b),
+            alpha_f: alpha_f.unwrap_or(d.alpha_f),
+            sigma_f: sigma_f.or(d.sigma_f),
+            online: online.unwrap_or(d.online),
+            prune_iterations: prune_iterations
+                .map(|v| count("prune_iterations", v))
+                .transpose()?
+                .or(d.prune_iterations),
+            max_nodes: max_nodes
+                .map(|v| count("max_nodes", v))
+                .transpose()?
+                .or(d.max_nodes),
+            history_every: history_every
+                .map(|v| count("history_every", v))
+                .transpose()?
+                .unwrap_or(d.history_every),
+            history_samples: history_samples
+                .map(|v| count("history_samples", v))
+                .transpose()?
+                .unwrap_or(d.history_samples),
+            omega: omega.unwrap_or(d.omega),
+            seed: self::seed(seed)?.unwrap_or(d.seed),
+        };
+        Ok(PyModel {
+            inner: Model::Stragen(Stragen::new(params).map_err(to_py)?),
+        })
+    }
+
+    /// The model's kind: "stragen", "gng" or "gwr".
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.inner.kind()
+    }
+
+    /// Trains on `points` with column `groups` for `t_max` iterations.
+    /// `progress(done, total)` is called between chunks; Ctrl-C interrupts,
+    /// leaving the model as it was before the call.
+    #[pyo3(signature = (points, groups, t_max, progress=None))]
+    fn fit(
+        &mut self,
+        py: Python<'_>,
+        points: PyReadonlyArray2<'_, f64>,
+        groups: Vec<(String, Vec<i64>)>,
+        t_max: i64,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<()> {
+        let t_max = count("t_max", t_max)?;
+        let data = data(points, groups)?;
+        let mut pending: Option<PyErr> = None;
+        let model = &mut self.inner;
+        let result = py.detach(|| {
+            let mut report = |done: usize, total: usize| -> bool {
+                Python::attach(|py| {
+                    if let Err(e) = py.check_signals() {
+                        pending = Some(e);
+                        return false;
+                    }
+                    if let Some(cb) = &progress {
+                        if let Err(e) = cb.call1(py, (done, total)) {
+                            pending = Some(e);
+                            return false;
+                        }
+                    }
+                    true
+                })
+            };
+            model.learner_mut().fit(&data, t_max, &mut report)
+        });
+        match (result, pending) {
+            (Ok(()), _) => Ok(()),
+            (Err(_), Some(e)) => Err(e),
+            (Err(e), None) => Err(to_py(e)),
+        }
+    }
+
+    /// Whether the model has been trained.
+    #[getter]
+    fn trained(&self) -> bool {
+        self.inner.learner().network().is_some()
+    }
+
+    /// Number of nodes (0 before training).
+    #[getter]
+    fn n_nodes(&self) -> usize {
+        self.inner.learner().network().map_or(0, |n| n.n_nodes())
+    }
+
+    /// Number of edges (0 before training).
+    #[getter]
+    fn n_edges(&self) -> usize {
+        self.inner.learner().network().map_or(0, |n| n.n_edges())
+    }
+
+    /// Node weights in raw data units, `(n, D)` float64.
+    #[getter]
+    fn nodes<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+        let learner = self.inner.learner();
+        let d = learner.layout().map_or(0, |l| l.dim());
+        matrix(py, learner.nodes_raw(), d)
+    }
+
+    /// Edges as an `(m, 2)` int64 array of node indices.
+    #[getter]
+    fn edges<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<i64>> {
+        let list = self
+            .inner
+            .learner()
+            .network()
+            .map(|n| n.edge_pairs())
+            .unwrap_or_default();
+        pairs(py, &list)
+    }
+
+    /// Times each node won, int64.
+    #[getter]
+    fn wins<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<i64>> {
+        let v: Vec<i64> = self
+            .inner
+            .learner()
+            .network()
+            .map(|n| (0..n.n_nodes()).map(|i| n.wins(i) as i64).collect())
+            .unwrap_or_default();
+        v.into_pyarray(py)
+    }
+
+    /// Data row each node was created at (-1 for interpolated nodes), int64.
+    #[getter]
+    fn origins<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<i64>> {
+        let v: Vec<i64> = self
+            .inner
+            .learner()
+            .network()
+            .map(|n| {
+                (0..n.n_nodes())
+                    .map(|i| n.origin(i).map_or(-1, |o| o as i64))
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.into_pyarray(py)
+    }
+
+    /// Adaptation steps that moved each node, int64.
+    #[getter]
+    fn moves<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<i64>> {
+        let v: Vec<i64> = self
+            .inner
+            .learner()
+            .network()
+            .map(|n| (0..n.n_nodes()).map(|i| n.moves(i) as i64).collect())
+            .unwrap_or_default();
+        v.into_pyarray(py)
+    }
+
+    /// Node weights in the model's learning units (normalised for STRAGEN).
+    #[getter]
+    fn nodes_internal<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+        match self.inner.learner().network() {
+            Some(n) => matrix(py, n.all_weights().to_vec(), n.dim()),
+            None => matrix(py, Vec::new(), 0),
+        }
+    }
+
+    /// The training history as a dict of arrays.
+    #[getter]
+    fn history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let h = self.inner.learner().history();
+        let out = PyDict::new(py);
+        let ints = |v: &[u64]| v.iter().map(|&x| x as i64).collect::<Vec<i64>>();
+        out.set_item("iteration", ints(&h.iteration).into_pyarray(py))?;
+        out.set_item("nodes", ints(&h.nodes).into_pyarray(py))?;
+        out.set_item("edges", ints(&h.edges).into_pyarray(py))?;
+        out.set_item(
+            "validation_error",
+            h.validation_error.clone().into_pyarray(py),
+        )?;
+        out.set_item("capped_at", h.capped_at)?;
+        Ok(out)
+    }
+
+    /// What the off-line pruning phase removed, as a dict (None otherwise).
+    #[getter]
+    fn prune_report<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(r) = self.inner.prune_report() else {
+            return Ok(None);
+        };
+        let out = PyDict::new(py);
+        out.set_item("draws", r.draws)?;
+        out.set_item("never_won", r.never_won)?;
+        out.set_item("unused_edges", r.unused_edges)?;
+        out.set_item("kept_bridges", r.kept_bridges)?;
+        out.set_item("isolated", r.isolated)?;
+        Ok(Some(out))
+    }
+
+    /// The groups of the training data, `[(name, columns)]`.
+    #[getter]
+    fn groups(&self) -> Vec<(String, Vec<usize>)> {
+        self.inner
+            .learner()
+            .layout()
+            .map(|l| {
+                l.groups()
+                    .iter()
+                    .map(|g| (g.name.clone(), g.cols.clone()))
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// Validation error (thesis 6.1.2): `(raw, normalised)` mean distance from
+    /// `iterations` Motor-Babbling samples of `points` to their nearest node.
+    #[pyo3(signature = (points, groups, iterations, group=None, q=None, seed=None))]
+    fn validation_error(
+        &self,
+        py: Python<'_>,
+        points: PyReadonlyArray2<'_, f64>,
+        groups: Vec<(String, Vec<i64>)>,
+        iterations: i64,
+        group: Option<String>,
+        q: Option<i64>,
+        seed: Option<i128>,
+    ) -> PyResult<(f64, f64)> {
+        let iterations = count("iterations", iterations)?;
+        let q = q.map(|v| count("q", v)).transpose()?;
+        let seed = self::seed(seed)?;
+        let data = data(points, groups)?;
+        let model = &self.inner;
+        let v = py
+            .detach(|| model.validation_error(&data, group.as_deref(), iterations, q, seed))
+            .map_err(to_py)?;
+        Ok((v.raw, v.normalized))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<stragen._core.Model kind={} nodes={} edges={}>",
+            self.kind(),
+            self.n_nodes(),
+            self.n_edges()
+        )
+    }
+}

@@ -1,0 +1,277 @@
+"""The growing networks: thin wrappers over the Rust core (``stragen._core``).
+
+Every constructor argument is keyword-only; ``None`` means the core's
+documented default (defaults are written once, in Rust).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from stragen import _core
+from stragen.exceptions import InvalidParameterError, ShapeError
+
+__all__ = ["Stragen", "as_training_data"]
+
+GroupsLike = Mapping[str, Sequence[int]]
+
+
+def as_training_data(data: Any, groups: GroupsLike | None = None) -> tuple[np.ndarray, list[tuple[str, list[int]]]]:
+    """Return ``(array, [(group, columns)])`` from a Dataset or an array.
+
+    Parameters
+    ----------
+    data
+        A :class:`stragen.Dataset` (anything with ``.data`` and ``.groups``) or
+        a 2-D array-like of floats.
+    groups
+        Column groups ``{name: [columns]}``; overrides the Dataset's groups.
+        Required for a plain array unless the model learns on ``"all"``.
+    """
+    if hasattr(data, "data") and hasattr(data, "groups"):
+        array = data.data
+        if groups is None:
+            groups = data.groups
+    else:
+        array = data
+    if isinstance(array, (str, bytes)):
+        raise TypeError(f"data must be a Dataset or a 2-D array of floats, not {type(array).__name__}")
+    try:
+        array = np.ascontiguousarray(array, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"data must be a Dataset or a 2-D array of floats: {exc}") from None
+    if array.ndim != 2:
+        raise ShapeError(f"data has shape {array.shape}, expected (rows, columns)")
+    pairs: list[tuple[str, list[int]]] = []
+    for name, cols in (groups or {}).items():
+        if not isinstance(name, str):
+            raise TypeError(f"group names must be strings, got {name!r}")
+        try:
+            col_list = [int(c) for c in np.atleast_1d(np.asarray(cols)).tolist()]
+        except (TypeError, ValueError):
+            raise TypeError(f"group {name!r} must list integer columns, got {cols!r}") from None
+        pairs.append((name, col_list))
+    return array, pairs
+
+
+def _progress_callback(progress: bool | Callable[[int, int], Any], desc: str) -> tuple[Any, Any]:
+    """A ``(callback, closer)`` pair for the core's progress reports."""
+    if callable(progress):
+        return progress, None
+    if not progress:
+        return None, None
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=None, desc=desc, unit="it", unit_scale=True)
+
+    def report(done: int, total: int) -> None:
+        if bar.total != total:
+            bar.total = total
+        bar.update(done - bar.n)
+
+    return report, bar.close
+
+
+class _Network:
+    """Behaviour shared by every model (fit, nodes, edges, history, ...)."""
+
+    _model: Any
+    _name = "network"
+
+    def fit(
+        self,
+        data: Any,
+        t_max: int = 40_000,
+        *,
+        groups: GroupsLike | None = None,
+        progress: bool | Callable[[int, int], Any] = False,
+    ) -> "_Network":
+        """Train from scratch.
+
+        Parameters
+        ----------
+        data
+            A :class:`stragen.Dataset` or a 2-D float array ``(L, D)``.
+        t_max
+            Training iterations (signals presented).
+        groups
+            Column groups ``{name: [columns]}`` for a plain array (or to
+            override a Dataset's).
+        progress
+            ``True`` shows a tqdm bar; a callable gets ``(done, total)``.
+
+        Returns
+        -------
+        self
+
+        Notes
+        -----
+        Releases the GIL while training. Ctrl-C raises ``KeyboardInterrupt``
+        and leaves the model as it was before the call.
+        """
+        array, pairs = as_training_data(data, groups)
+        t_max = _int("t_max", t_max)
+        callback, close = _progress_callback(progress, f"{self._name} fit")
+        try:
+            self._model.fit(array, pairs, t_max, callback)
+        finally:
+            if close is not None:
+                close()
+        self._groups = dict(pairs)
+        return self
+
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes (0 before training)."""
+        return self._model.n_nodes
+
+    @property
+    def n_edges(self) -> int:
+        """Number of edges (0 before training)."""
+        return self._model.n_edges
+
+    @property
+    def nodes(self) -> np.ndarray:
+        """Node states ``(n, D)`` float64, in raw data units."""
+        return self._model.nodes
+
+    @property
+    def edges(self) -> np.ndarray:
+        """Edges ``(m, 2)`` int64 of node indices, each edge once."""
+        return self._model.edges
+
+    @property
+    def wins(self) -> np.ndarray:
+        """Times each node won, int64."""
+        return self._model.wins
+
+    @property
+    def groups(self) -> dict[str, list[int]]:
+        """Column groups of the training data."""
+        return {name: list(cols) for name, cols in self._model.groups}
+
+    @property
+    def history(self) -> dict[str, Any]:
+        """Training history: arrays ``iteration``, ``nodes``, ``edges``,
+        ``validation_error`` and ``capped_at`` (first iteration a node cap
+        stopped an insertion, or None)."""
+        return self._model.history
+
+    def validation_error(
+        self,
+        data: Any,
+        iterations: int = 40_000,
+        *,
+        group: str | None = None,
+        groups: GroupsLike | None = None,
+        q: int | None = None,
+        seed: int | None = None,
+        normalized: bool = False,
+    ) -> float:
+        """Validation error (thesis 6.1.2).
+
+        The mean distance from ``iterations`` Motor-Babbling samples of
+        ``data`` to their nearest node, on the columns of ``group`` (default:
+        the neighbourhood group for STRAGEN). Raw units of that group, or the
+        data's min-max normalised units with ``normalized=True``.
+        """
+        array, pairs = as_training_data(data, groups if groups is not None else self.groups or None)
+        raw, norm = self._model.validation_error(
+            array, pairs, _int("iterations", iterations), group, q, seed
+        )
+        return norm if normalized else raw
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(nodes={self.n_nodes}, edges={self.n_edges})"
+
+
+def _int(name: str, value: Any) -> int:
+    """An integer argument, or a ValueError/TypeError naming it."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {value!r}")
+    if value < 0:
+        raise InvalidParameterError(f"invalid parameter {name} = {value}: an integer >= 0")
+    return int(value)
+
+
+class Stragen(_Network):
+    """STRAGEN, the State Trajectory Generator (Benante 2008; thesis ch. 6).
+
+    Parameters
+    ----------
+    neighborhood : str
+        Neighbourhood criterion eta: the group used for the nearest-node
+        search and edge lengths. Default ``"effector"``.
+    activity : list of str
+        Activity criterion zeta: one subgroup per group, each with its own
+        threshold. Default ``["effector"]``.
+    p : float
+        Insertion distance as a fraction of each subgroup's normalised
+        diagonal (DESIGN.md item 3). Default calibrated on thesis Table 7.
+    q : int
+        Motor-Babbling candidates a draw. Default 100.
+    eps_b, alpha_f : float
+        Learning rate and final rate factor. Defaults 0.2 and 0.1.
+    sigma_f : float
+        Wins after which the rate stops decaying. Default ``2 t_max / L``.
+    online : bool
+        On-line pruning during training (default) or the off-line pruning
+        phase after it.
+    prune_iterations : int
+        Draws of the off-line pruning phase. Default ``t_max``.
+    max_nodes : int
+        Node cap; once reached the winner adapts instead. Default none.
+    history_every, history_samples : int
+        History record interval (0 disables) and validation samples a record.
+    omega : float
+        On-line pruning threshold factor. Default 1.5.
+    seed : int
+        Random seed. Default 0.
+    """
+
+    _name = "STRAGEN"
+
+    def __init__(
+        self,
+        *,
+        neighborhood: str | None = None,
+        activity: Sequence[str] | str | None = None,
+        p: float | None = None,
+        q: int | None = None,
+        eps_b: float | None = None,
+        alpha_f: float | None = None,
+        sigma_f: float | None = None,
+        online: bool | None = None,
+        prune_iterations: int | None = None,
+        max_nodes: int | None = None,
+        history_every: int | None = None,
+        history_samples: int | None = None,
+        omega: float | None = None,
+        seed: int | None = None,
+    ) -> None:
+        if isinstance(activity, str):
+            activity = [activity]
+        self._model = _core.Model.stragen(
+            neighborhood=neighborhood,
+            activity=None if activity is None else list(activity),
+            p=p,
+            q=q,
+            eps_b=eps_b,
+            alpha_f=alpha_f,
+            sigma_f=sigma_f,
+            online=online,
+            prune_iterations=prune_iterations,
+            max_nodes=max_nodes,
+            history_every=history_every,
+            history_samples=history_samples,
+            omega=omega,
+            seed=seed,
+        )
+
+    @property
+    def prune_report(self) -> dict[str, int] | None:
+        """What the off-line pruning phase removed (None when on-line)."""
+        return self._model.prune_report
