@@ -17,7 +17,7 @@ pub fn rows(array: &PyReadonlyArray2<'_, f64>) -> (Vec<f64>, usize, usize) {
 
 /// A fresh `(n, d)` float64 array moved from a row-major buffer.
 pub fn matrix<'py>(py: Python<'py>, data: Vec<f64>, d: usize) -> Bound<'py, PyArray2<f64>> {
-    let n = if d == 0 { 0 } else { data.len() / d };
+    let n = data.len().checked_div(d).unwrap_or(0);
     Array2::from_shape_vec((n, d), data)
         .unwrap_or_else(|_| Array2::zeros((0, d)))
         .into_pyarray(py)

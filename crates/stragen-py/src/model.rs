@@ -295,6 +295,7 @@ impl PyModel {
     /// Validation error (thesis 6.1.2): `(raw, normalised)` mean distance from
     /// `iterations` Motor-Babbling samples of `points` to their nearest node.
     #[pyo3(signature = (points, groups, iterations, group=None, q=None, seed=None))]
+    #[allow(clippy::too_many_arguments)]
     fn validation_error(
         &self,
         py: Python<'_>,
