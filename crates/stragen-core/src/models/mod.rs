@@ -62,6 +62,22 @@ impl Data {
     }
 }
 
+/// A trained map, the same for every model.
+#[derive(Debug, Clone)]
+pub struct State {
+    /// The layout of the training data.
+    pub layout: Layout,
+    /// The map from raw data units to the model's learning units (min-max for
+    /// STRAGEN, the identity for models that learn in raw units).
+    pub scale: crate::normalize::MinMax,
+    /// The network, in learning units.
+    pub network: Network,
+    /// Training history.
+    pub history: History,
+    /// What the off-line pruning phase removed (STRAGEN off-line only).
+    pub prune: Option<crate::prune::PruneReport>,
+}
+
 /// Progress callback: called with (iterations done, iterations in all) every
 /// [`CHUNK`] iterations; returning `false` interrupts training.
 pub type Progress<'a> = &'a mut dyn FnMut(usize, usize) -> bool;

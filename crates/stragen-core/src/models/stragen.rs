@@ -2,12 +2,12 @@
 //! training with Motor Babbling (6.2.1), on-line pruning (6.3.1) or the
 //! off-line pruning phase (6.2.2).
 
-use super::{run_chunked, Data, Learner, Progress};
+use super::{run_chunked, Data, Learner, Progress, State};
 use crate::graph::Network;
 use crate::layout::{select_cols, Layout};
 use crate::metrics::{babbling_rows, mean_nearest_distance, History};
 use crate::normalize::MinMax;
-use crate::prune::{prune_offline, PruneReport};
+use crate::prune::prune_offline;
 use crate::sampling::{below, rng, MotorBabbling};
 use crate::{Result, StragenError};
 use serde::{Deserialize, Serialize};
@@ -122,26 +122,11 @@ impl StragenParams {
     }
 }
 
-/// A trained STRAGEN map.
-#[derive(Debug, Clone)]
-pub struct StragenState {
-    /// The data layout.
-    pub layout: Layout,
-    /// The normalisation fitted on the training data.
-    pub scale: MinMax,
-    /// The network, in normalised units.
-    pub network: Network,
-    /// Training history.
-    pub history: History,
-    /// What the off-line pruning phase removed (off-line only).
-    pub prune: Option<PruneReport>,
-}
-
 /// The STRAGEN model.
 #[derive(Debug, Clone)]
 pub struct Stragen {
     params: StragenParams,
-    state: Option<StragenState>,
+    state: Option<State>,
     empty_history: History,
 }
 
@@ -169,12 +154,12 @@ impl Stragen {
     }
 
     /// The trained state, if any.
-    pub fn state(&self) -> Option<&StragenState> {
+    pub fn state(&self) -> Option<&State> {
         self.state.as_ref()
     }
 
     /// Restores a trained state (used when loading a saved model).
-    pub fn set_state(&mut self, state: StragenState) {
+    pub fn set_state(&mut self, state: State) {
         self.state = Some(state);
     }
 
@@ -226,7 +211,7 @@ fn train(
     t_max: usize,
     brute_force: bool,
     progress: Progress<'_>,
-) -> Result<StragenState> {
+) -> Result<State> {
     let layout = data.layout().clone();
     let dim = layout.dim();
     let eta = layout.cols(&params.neighborhood)?;
@@ -325,7 +310,7 @@ fn train(
         )?;
         Some(report)
     };
-    Ok(StragenState {
+    Ok(State {
         layout,
         scale,
         network: net,
