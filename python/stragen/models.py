@@ -6,15 +6,18 @@ documented default (defaults are written once, in Rust).
 
 from __future__ import annotations
 
+import os
+import tempfile
 from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from stragen import _core
-from stragen.exceptions import InvalidParameterError, ShapeError
+from stragen.exceptions import FileFormatError, InvalidParameterError, ShapeError
 
-__all__ = ["Stragen", "as_training_data"]
+__all__ = ["Stragen", "load", "as_training_data"]
 
 GroupsLike = Mapping[str, Sequence[int]]
 
@@ -184,6 +187,24 @@ class _Network:
         )
         return norm if normalized else raw
 
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Save the model (parameters, layout, normalisation, network, history).
+
+        The file is a versioned JSON document (format ``stragen.model``); see
+        the README. It is written to a temporary file first and then moved
+        into place, so an existing file is never left half-written.
+        """
+        text = self._model.to_json()
+        target = Path(path)
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(text)
+            os.replace(tmp, target)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}(nodes={self.n_nodes}, edges={self.n_edges})"
 
@@ -275,3 +296,31 @@ class Stragen(_Network):
     def prune_report(self) -> dict[str, int] | None:
         """What the off-line pruning phase removed (None when on-line)."""
         return self._model.prune_report
+
+
+_KINDS: dict[str, type[_Network]] = {"stragen": Stragen}
+
+
+def _wrap(model: Any) -> _Network:
+    """A Python model object around a native ``_core.Model``."""
+    cls = _KINDS[model.kind]
+    obj = cls.__new__(cls)
+    obj._model = model
+    return obj
+
+
+def load(path: str | os.PathLike[str]) -> _Network:
+    """Load a model saved by ``save``.
+
+    Raises
+    ------
+    FileFormatError
+        (a ValueError) when the file is corrupt, truncated, of another type
+        or written by a newer stragen; the message says which.
+    """
+    raw = Path(path).read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise FileFormatError(f"corrupt or unsupported file: {path} is not a stragen model file (not UTF-8 text)") from None
+    return _wrap(_core.Model.from_json(text))

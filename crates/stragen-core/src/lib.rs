@@ -11,6 +11,7 @@ pub mod layout;
 pub mod metrics;
 pub mod models;
 pub mod normalize;
+pub mod persist;
 pub mod prune;
 pub mod sampling;
 

@@ -317,6 +317,22 @@ impl PyModel {
         Ok((v.raw, v.normalized))
     }
 
+    /// The model as a versioned JSON document (see `stragen_core::persist`).
+    fn to_json(&self, py: Python<'_>) -> PyResult<String> {
+        let model = &self.inner;
+        py.detach(|| stragen_core::persist::to_json(model))
+            .map_err(to_py)
+    }
+
+    /// Reads a model from a JSON document written by `to_json`.
+    #[staticmethod]
+    fn from_json(py: Python<'_>, text: &str) -> PyResult<PyModel> {
+        let inner = py
+            .detach(|| stragen_core::persist::from_json(text))
+            .map_err(to_py)?;
+        Ok(PyModel { inner })
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "<stragen._core.Model kind={} nodes={} edges={}>",

@@ -1,0 +1,317 @@
+//! Saving and loading models: a versioned JSON document.
+//!
+//! ```json
+//! {"format": "stragen.model", "version": 1, "kind": "stragen",
+//!  "params": {...}, "state": null | {"layout", "scale", "network", "history", "prune"}}
+//! ```
+//!
+//! JSON because it is plain text a user can inspect, every value round-trips
+//! exactly (floats are written in their shortest exact form), and it needs no
+//! code execution to read (no pickle). Loading validates everything: a
+//! corrupt, truncated, wrong-type or newer-version file is a
+//! [`StragenError::Format`] saying which.
+
+use crate::graph::{Edge, Network};
+use crate::layout::Layout;
+use crate::metrics::History;
+use crate::models::stragen::{Stragen, StragenParams};
+use crate::models::{Model, State};
+use crate::normalize::MinMax;
+use crate::prune::PruneReport;
+use crate::{Result, StragenError};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+/// The `format` tag of a model file.
+pub const FORMAT: &str = "stragen.model";
+/// The newest file version this library writes and reads.
+pub const VERSION: u64 = 1;
+
+/// A network as stored in a file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct NetworkSnapshot {
+    dim: usize,
+    eta: Vec<usize>,
+    weights: Vec<f64>,
+    wins: Vec<u64>,
+    error: Vec<f64>,
+    firing: Vec<f64>,
+    stamp: Vec<u64>,
+    origin: Vec<u32>,
+    moves: Vec<u32>,
+    edges: Vec<Edge>,
+}
+
+/// A trained state as stored in a file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct StateSnapshot {
+    layout: Layout,
+    scale: MinMax,
+    network: NetworkSnapshot,
+    history: History,
+    prune: Option<PruneReport>,
+}
+
+fn bad(msg: impl Into<String>) -> StragenError {
+    StragenError::Format(msg.into())
+}
+
+fn snapshot(net: &Network) -> NetworkSnapshot {
+    NetworkSnapshot {
+        dim: net.dim(),
+        eta: net.eta().to_vec(),
+        weights: net.all_weights().to_vec(),
+        wins: net.wins.clone(),
+        error: net.error.clone(),
+        firing: net.firing.clone(),
+        stamp: net.stamp.clone(),
+        origin: net.origin.clone(),
+        moves: net.moves.clone(),
+        edges: net.edges().to_vec(),
+    }
+}
+
+fn restore(s: NetworkSnapshot) -> Result<Network> {
+    let n = s.wins.len();
+    if s.dim == 0 {
+        return Err(bad("network: dim is 0"));
+    }
+    if s.eta.is_empty() || s.eta.iter().any(|&c| c >= s.dim) {
+        return Err(bad(format!(
+            "network: eta columns {:?} do not fit {} columns",
+            s.eta, s.dim
+        )));
+    }
+    let lengths = [
+        ("weights", s.weights.len(), n * s.dim),
+        ("error", s.error.len(), n),
+        ("firing", s.firing.len(), n),
+        ("stamp", s.stamp.len(), n),
+        ("origin", s.origin.len(), n),
+        ("moves", s.moves.len(), n),
+    ];
+    for (what, got, want) in lengths {
+        if got != want {
+            return Err(bad(format!(
+                "network: {what} holds {got} values, expected {want}"
+            )));
+        }
+    }
+    if s.weights
+        .iter()
+        .chain(&s.error)
+        .chain(&s.firing)
+        .any(|v| !v.is_finite())
+    {
+        return Err(bad("network: a weight or counter is not finite"));
+    }
+    let mut net = Network::new(s.dim, s.eta);
+    for i in 0..n {
+        let origin = (s.origin[i] != crate::graph::NO_ORIGIN).then_some(s.origin[i] as usize);
+        net.add_node(&s.weights[i * s.dim..(i + 1) * s.dim], origin);
+        net.wins[i] = s.wins[i];
+        net.error[i] = s.error[i];
+        net.firing[i] = s.firing[i];
+        net.stamp[i] = s.stamp[i];
+        net.moves[i] = s.moves[i];
+    }
+    for (k, e) in s.edges.iter().enumerate() {
+        let (a, b) = (e.a as usize, e.b as usize);
+        if a >= n || b >= n || a == b {
+            return Err(bad(format!(
+                "network: edge {k} joins {a} and {b}, with {n} nodes"
+            )));
+        }
+        match net.connect(a, b) {
+            Some((id, true)) => *net.age_mut(id) = e.age,
+            _ => return Err(bad(format!("network: edge {a}-{b} is stored twice"))),
+        }
+    }
+    Ok(net)
+}
+
+fn state_snapshot(state: &State) -> StateSnapshot {
+    StateSnapshot {
+        layout: state.layout.clone(),
+        scale: state.scale.clone(),
+        network: snapshot(&state.network),
+        history: state.history.clone(),
+        prune: state.prune,
+    }
+}
+
+fn restore_state(s: StateSnapshot) -> Result<State> {
+    let dim = s.layout.dim();
+    // Re-validate the layout: the file may have been edited.
+    let layout = Layout::new(dim, s.layout.groups().to_vec()).map_err(|e| bad(e.to_string()))?;
+    if s.scale.lo.len() != dim || s.scale.span.len() != dim {
+        return Err(bad("scale does not match the layout's column count"));
+    }
+    if s.scale
+        .lo
+        .iter()
+        .chain(&s.scale.span)
+        .any(|v| !v.is_finite())
+    {
+        return Err(bad("scale holds a non-finite value"));
+    }
+    if s.network.dim != dim {
+        return Err(bad("network column count does not match the layout"));
+    }
+    let h = &s.history;
+    let n = h.iteration.len();
+    if h.nodes.len() != n || h.edges.len() != n || h.validation_error.len() != n {
+        return Err(bad("history arrays have different lengths"));
+    }
+    Ok(State {
+        layout,
+        scale: s.scale,
+        network: restore(s.network)?,
+        history: s.history,
+        prune: s.prune,
+    })
+}
+
+/// The model as a JSON document.
+pub fn to_json(model: &Model) -> Result<String> {
+    let (params, state) = match model {
+        Model::Stragen(m) => (serde_json::to_value(m.params()), m.state()),
+    };
+    let params = params.map_err(|e| bad(e.to_string()))?;
+    let doc = serde_json::json!({
+        "format": FORMAT,
+        "version": VERSION,
+        "kind": model.kind(),
+        "params": params,
+        "state": state.map(state_snapshot),
+    });
+    serde_json::to_string(&doc).map_err(|e| bad(e.to_string()))
+}
+
+/// Reads a model from a JSON document written by [`to_json`].
+pub fn from_json(text: &str) -> Result<Model> {
+    let doc: Value = serde_json::from_str(text).map_err(|e| {
+        if e.is_eof() {
+            bad(format!("the file is truncated ({e})"))
+        } else {
+            bad(format!("not a stragen model file: invalid JSON ({e})"))
+        }
+    })?;
+    if doc.get("format").and_then(Value::as_str) != Some(FORMAT) {
+        return Err(bad(format!(
+            "not a stragen model file (no \"format\": \"{FORMAT}\" tag)"
+        )));
+    }
+    let version = doc
+        .get("version")
+        .and_then(Value::as_u64)
+        .ok_or_else(|| bad("the file has no version number"))?;
+    if version > VERSION {
+        return Err(bad(format!(
+            "file version {version} is newer than this stragen reads (up to {VERSION}); upgrade stragen"
+        )));
+    }
+    if version == 0 {
+        return Err(bad("file version 0 does not exist"));
+    }
+    let kind = doc.get("kind").and_then(Value::as_str).unwrap_or("");
+    let params = doc.get("params").cloned().unwrap_or(Value::Null);
+    let state = match doc.get("state") {
+        None | Some(Value::Null) => None,
+        Some(v) => {
+            let snap: StateSnapshot =
+                serde_json::from_value(v.clone()).map_err(|e| bad(format!("state: {e}")))?;
+            Some(restore_state(snap)?)
+        }
+    };
+    match kind {
+        "stragen" => {
+            let params: StragenParams =
+                serde_json::from_value(params).map_err(|e| bad(format!("params: {e}")))?;
+            let mut m = Stragen::new(params).map_err(|e| bad(format!("params: {e}")))?;
+            if let Some(s) = state {
+                m.set_state(s);
+            }
+            Ok(Model::Stragen(m))
+        }
+        other => Err(bad(format!("unknown model kind {other:?}"))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::Group;
+    use crate::models::{Data, Learner};
+
+    fn trained() -> Model {
+        let raw: Vec<f64> = (0..600)
+            .map(|i| ((i * 7919) % 1000) as f64 / 100.0)
+            .collect();
+        let layout = Layout::new(
+            3,
+            vec![Group {
+                name: "effector".into(),
+                cols: vec![0, 1],
+            }],
+        )
+        .unwrap();
+        let data = Data::new(raw, layout).unwrap();
+        let mut m = Stragen::new(StragenParams {
+            p: 0.1,
+            online: false,
+            ..Default::default()
+        })
+        .unwrap();
+        m.fit(&data, 3000, &mut |_, _| true).unwrap();
+        Model::Stragen(m)
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let m = trained();
+        let text = to_json(&m).unwrap();
+        let back = from_json(&text).unwrap();
+        assert_eq!(to_json(&back).unwrap(), text);
+        let (a, b) = (m.learner(), back.learner());
+        assert_eq!(a.nodes_raw(), b.nodes_raw());
+        assert_eq!(
+            a.network().unwrap().edge_pairs(),
+            b.network().unwrap().edge_pairs()
+        );
+        assert_eq!(a.history(), b.history());
+        // An untrained model too.
+        let fresh = Model::Stragen(Stragen::new(StragenParams::default()).unwrap());
+        assert!(from_json(&to_json(&fresh).unwrap())
+            .unwrap()
+            .learner()
+            .network()
+            .is_none());
+    }
+
+    #[test]
+    fn corrupt_files_say_why() {
+        let text = to_json(&trained()).unwrap();
+        let msg = |t: &str| from_json(t).unwrap_err().to_string();
+        assert!(msg(&text[..text.len() / 2]).contains("truncated"));
+        assert!(msg("hello").contains("not a stragen model"));
+        assert!(msg("{\"format\": \"other\"}").contains("not a stragen model"));
+        assert!(msg(&text.replace("\"version\":1", "\"version\":7")).contains("newer"));
+        assert!(
+            msg(&text.replace("\"kind\":\"stragen\"", "\"kind\":\"som\""))
+                .contains("unknown model kind")
+        );
+        assert!(msg(&text.replace("\"p\":0.1", "\"p\":-1.0")).contains("params"));
+        // An edge pointing past the last node.
+        let v: Value = serde_json::from_str(&text).unwrap();
+        let mut v2 = v.clone();
+        v2["state"]["network"]["edges"][0]["a"] = Value::from(100_000);
+        assert!(msg(&v2.to_string()).contains("edge 0"));
+        let mut v3 = v;
+        v3["state"]["network"]["weights"]
+            .as_array_mut()
+            .unwrap()
+            .pop();
+        assert!(msg(&v3.to_string()).contains("weights"));
+    }
+}

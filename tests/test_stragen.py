@@ -1,0 +1,208 @@
+"""STRAGEN from Python: training, invariants, reproducibility, errors, save/load."""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import stragen
+from stragen.exceptions import FileFormatError, StragenError
+
+
+def fitted(cloud, **kw):
+    data, groups = cloud
+    t_max = kw.pop("t_max", 10_000)
+    return stragen.Stragen(**kw).fit(data, t_max, groups=groups)
+
+
+def test_online_map_invariants(cloud):
+    net = fitted(cloud)
+    edges = net.edges
+    assert net.nodes.shape == (net.n_nodes, 6) and net.nodes.dtype == np.float64
+    assert edges.shape == (net.n_edges, 2) and edges.dtype == np.int64
+    assert edges.min() >= 0 and edges.max() < net.n_nodes
+    assert np.all(edges[:, 0] != edges[:, 1])
+    pairs = {tuple(sorted(e)) for e in edges.tolist()}
+    assert len(pairs) == net.n_edges, "each edge stored once"
+    # No isolated node after on-line pruning.
+    assert set(np.unique(edges)) == set(range(net.n_nodes))
+
+
+def test_nodes_are_reported_in_raw_units(cloud):
+    data, _ = cloud
+    net = fitted(cloud)
+    lo, hi = data.min(0), data.max(0)
+    assert np.all(net.nodes >= lo - 1e-12) and np.all(net.nodes <= hi + 1e-12)
+    internal = net._model.nodes_internal
+    np.testing.assert_allclose(internal * (hi - lo) + lo, net.nodes, rtol=0, atol=1e-12)
+
+
+def test_unadapted_nodes_equal_their_normalised_sample(cloud):
+    data, _ = cloud
+    net = fitted(cloud, t_max=1500)
+    lo, span = data.min(0), data.max(0) - data.min(0)
+    norm = (data - lo) / span
+    fresh = net._model.moves == 0
+    assert fresh.any()
+    origins = net._model.origins[fresh]
+    assert np.array_equal(net._model.nodes_internal[fresh], norm[origins])
+
+
+def test_offline_pruning_keeps_the_map_connected(cloud):
+    import networkx as nx
+
+    net = fitted(cloud, online=False, t_max=20_000)
+    report = net.prune_report
+    assert report["draws"] == 20_000 and report["unused_edges"] > 0
+    g = nx.Graph()
+    g.add_nodes_from(range(net.n_nodes))
+    g.add_edges_from(net.edges.tolist())
+    assert nx.number_connected_components(g) == 1
+    assert min(dict(g.degree()).values()) >= 1
+
+
+def test_same_seed_same_network(cloud):
+    a, b = fitted(cloud, seed=3), fitted(cloud, seed=3)
+    c = fitted(cloud, seed=4)
+    assert np.array_equal(a.nodes, b.nodes) and np.array_equal(a.edges, b.edges)
+    assert not np.array_equal(a.nodes, c.nodes)
+
+
+def test_same_result_at_any_thread_count(tmp_path):
+    script = (
+        "import sys, hashlib; sys.path.insert(0, %r)\n"
+        "import stragen; from conftest import two_link_cloud\n"
+        "d, g = two_link_cloud(0)\n"
+        "n = stragen.Stragen(seed=5).fit(d, 5000, groups=g)\n"
+        "print(hashlib.sha256(n.nodes.tobytes() + n.edges.tobytes()).hexdigest())\n"
+    ) % os.path.dirname(__file__)
+    digests = set()
+    for threads in ("1", "2"):
+        env = dict(os.environ, RAYON_NUM_THREADS=threads)
+        out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
+        digests.add(out.stdout.strip())
+    assert len(digests) == 1
+
+
+def test_history_records_every_interval(cloud):
+    net = fitted(cloud, t_max=4000, history_every=500)
+    h = net.history
+    assert h["iteration"].tolist() == list(range(500, 4001, 500))
+    assert h["nodes"][-1] == net.n_nodes and h["edges"][-1] == net.n_edges
+    assert np.all(np.isfinite(h["validation_error"])) and h["capped_at"] is None
+
+
+def test_max_nodes_caps_growth(cloud):
+    net = fitted(cloud, max_nodes=50, t_max=5000)
+    assert net.n_nodes <= 50
+    assert net.history["capped_at"] is not None
+
+
+def test_validation_error_units(cloud):
+    data, groups = cloud
+    net = fitted(cloud)
+    raw = net.validation_error(data, 5000)
+    norm = net.validation_error(data, 5000, normalized=True)
+    assert 0 < norm < raw  # effector span is 7 raw units
+    assert net.validation_error(data, 5000, group="angles") > 0
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"p": 0.0}, "p"),
+        ({"p": -1.0}, "p"),
+        ({"p": float("nan")}, "p"),
+        ({"q": 0}, "q"),
+        ({"q": -3}, "q"),
+        ({"eps_b": 2.0}, "eps_b"),
+        ({"max_nodes": 1}, "max_nodes"),
+        ({"seed": -1}, "seed"),
+    ],
+)
+def test_bad_parameters_raise_value_error(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        stragen.Stragen(**kwargs)
+
+
+def test_bad_data_raises_value_error(cloud):
+    data, groups = cloud
+    with pytest.raises(ValueError, match="wrist"):
+        stragen.Stragen(neighborhood="wrist").fit(data, 100, groups=groups)
+    with pytest.raises(ValueError, match="activity|unknown group"):
+        stragen.Stragen(activity=["torques"]).fit(data, 100, groups=groups)
+    with pytest.raises(ValueError, match="at least 2"):
+        stragen.Stragen().fit(data[:1], 100, groups=groups)
+    with pytest.raises(ValueError, match="shape"):
+        stragen.Stragen().fit(data[:, 0], 100, groups=groups)
+    bad = data.copy()
+    bad[7, 3] = np.nan
+    with pytest.raises(ValueError, match="row 7, column 3"):
+        stragen.Stragen().fit(bad, 100, groups=groups)
+    with pytest.raises(ValueError, match="column 9"):
+        stragen.Stragen().fit(data, 100, groups={"effector": [2, 9]})
+    with pytest.raises(ValueError, match="t_max"):
+        stragen.Stragen().fit(data, -5, groups=groups)
+    with pytest.raises(TypeError):
+        stragen.Stragen().fit("data.csv", 100)
+
+
+def test_untrained_model_reports_empty(cloud):
+    net = stragen.Stragen()
+    assert net.n_nodes == 0 and net.nodes.shape[0] == 0 and net.edges.shape == (0, 2)
+    with pytest.raises(StragenError, match="fit"):
+        net.validation_error(cloud[0], 10, groups=cloud[1])
+
+
+def test_progress_callback_and_interrupt(cloud):
+    data, groups = cloud
+    seen = []
+    net = stragen.Stragen().fit(data, 3000, groups=groups, progress=lambda d, t: seen.append((d, t)))
+    assert seen == [(1000, 3000), (2000, 3000), (3000, 3000)]
+    before = (net.nodes.copy(), net.edges.copy())
+
+    def stop(done, total):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        net.fit(data, 3000, groups=groups, progress=stop)
+    # An interrupted fit leaves the model as it was.
+    assert np.array_equal(net.nodes, before[0]) and np.array_equal(net.edges, before[1])
+
+
+def test_save_load_round_trip(cloud, tmp_path):
+    data, _ = cloud
+    for online in (True, False):
+        net = fitted(cloud, online=online)
+        path = tmp_path / f"net-{online}.json"
+        net.save(path)
+        back = stragen.load(path)
+        assert type(back) is stragen.Stragen
+        assert np.array_equal(back.nodes, net.nodes) and np.array_equal(back.edges, net.edges)
+        assert back.groups == net.groups
+        assert back.validation_error(data, 2000) == net.validation_error(data, 2000)
+        for key in ("iteration", "nodes", "edges", "validation_error"):
+            assert np.array_equal(back.history[key], net.history[key])
+
+
+def test_load_rejects_bad_files(cloud, tmp_path):
+    net = fitted(cloud, t_max=2000)
+    good = tmp_path / "good.json"
+    net.save(good)
+    text = good.read_text()
+    cases = {
+        "truncated": text[: len(text) // 2],
+        "newer": text.replace('"version":1', '"version":99'),
+        "not a stragen model": '{"hello": 1}',
+    }
+    for why, content in cases.items():
+        path = tmp_path / "bad.json"
+        path.write_text(content)
+        with pytest.raises(FileFormatError, match=why):
+            stragen.load(path)
+    binary = tmp_path / "bin.json"
+    binary.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe")
+    with pytest.raises(ValueError, match="not a stragen model"):
+        stragen.load(binary)
