@@ -16,7 +16,7 @@ fn two_link(seed: u64) -> Data {
         let t1 = (3.0 * i as f64).to_radians();
         let mut t2deg = 0.0;
         while t2deg <= 330.0 {
-            let t2 = (t2deg as f64).to_radians();
+            let t2 = f64::to_radians(t2deg);
             let (ex, ey) = (2.0 * t1.cos(), 2.0 * t1.sin());
             raw.extend([
                 ex,
