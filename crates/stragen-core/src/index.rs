@@ -13,8 +13,9 @@
 pub const GRID_MIN_POINTS: usize = 48;
 /// Above this many columns a grid pays 3^d cells a ring; scan instead.
 pub const GRID_MAX_DIM: usize = 4;
-/// Target number of points per grid cell.
-const TARGET_PER_CELL: f64 = 2.0;
+/// Target number of points per grid cell (1 measured fastest on the two-link
+/// run, `cargo bench --bench stragen`).
+const TARGET_PER_CELL: f64 = 1.0;
 /// Upper bound on the number of cells of one grid.
 const MAX_CELLS: usize = 1 << 22;
 
@@ -245,34 +246,60 @@ impl Grid {
     }
 
     /// Calls `f(id)` for every id in the cells at Chebyshev ring `r` around
-    /// cell `center` (per-axis coordinates). Returns false when the ring lies
-    /// wholly outside the grid.
-    fn for_ring(&self, center: &[usize; GRID_MAX_DIM], r: usize, mut f: impl FnMut(u32)) -> bool {
-        let dim = self.dim;
-        let mut lo = [0usize; GRID_MAX_DIM];
-        let mut hi = [0usize; GRID_MAX_DIM];
-        let mut any = false;
-        for a in 0..dim {
+    /// cell `center`. Returns false when the ring lies wholly outside the
+    /// grid. The last axis is walked as a run of consecutive cells: the whole
+    /// run when another axis sits on the ring, else only its two ends.
+    #[inline(always)]
+    fn for_ring<const K: usize>(
+        &self,
+        center: &[usize; K],
+        r: usize,
+        mut f: impl FnMut(u32),
+    ) -> bool {
+        let mut lo = [0usize; K];
+        let mut hi = [0usize; K];
+        let mut any = r == 0;
+        for a in 0..K {
             lo[a] = center[a].saturating_sub(r);
             hi[a] = (center[a] + r).min(self.shape[a] - 1);
-            if center[a] >= r || center[a] + r < self.shape[a] {
-                any = true;
-            }
+            any |= center[a] >= r || center[a] + r < self.shape[a];
         }
-        if !any && r > 0 {
+        if !any {
             return false;
         }
+        let last = K - 1;
+        let row_len = self.shape[last];
         let mut cur = lo;
         loop {
-            // Only cells on the ring itself (some axis at offset exactly r).
-            if r == 0 || (0..dim).any(|a| center[a].abs_diff(cur[a]) == r) {
-                let flat = (0..dim).fold(0, |flat, a| flat * self.shape[a] + cur[a]);
-                for &id in &self.cells[flat] {
-                    f(id);
+            // Flat index of the start of this run along the last axis.
+            let mut base = 0;
+            let mut outer_on_ring = false;
+            for a in 0..last {
+                base = base * self.shape[a] + cur[a];
+                outer_on_ring |= center[a].abs_diff(cur[a]) == r;
+            }
+            base *= row_len;
+            if r == 0 || outer_on_ring {
+                for x in lo[last]..=hi[last] {
+                    for &id in &self.cells[base + x] {
+                        f(id);
+                    }
+                }
+            } else {
+                let c = center[last];
+                if c >= r {
+                    for &id in &self.cells[base + c - r] {
+                        f(id);
+                    }
+                }
+                if c + r < row_len {
+                    for &id in &self.cells[base + c + r] {
+                        f(id);
+                    }
                 }
             }
-            // Advance the odometer over the block [lo, hi].
-            let mut a = dim;
+            // Advance the odometer over the outer axes.
+            let mut a = last;
             loop {
                 if a == 0 {
                     return true;
@@ -289,9 +316,10 @@ impl Grid {
 
     /// Distance from `q` to the outside of the block of cells within ring `r`
     /// of `center`; infinite when the block covers the whole grid.
-    fn covered_gap(&self, q: &[f64], center: &[usize; GRID_MAX_DIM], r: usize) -> f64 {
+    #[inline(always)]
+    fn covered_gap<const K: usize>(&self, q: &[f64; K], center: &[usize; K], r: usize) -> f64 {
         let mut gap = f64::INFINITY;
-        for a in 0..self.dim {
+        for a in 0..K {
             if center[a] > r {
                 let lower = self.lo[a] + (center[a] - r) as f64 * self.cell;
                 gap = gap.min(q[a] - lower);
@@ -304,24 +332,26 @@ impl Grid {
         gap.max(0.0)
     }
 
-    fn center(&self, q: &[f64]) -> [usize; GRID_MAX_DIM] {
-        let mut c = [0usize; GRID_MAX_DIM];
-        for (a, slot) in c.iter_mut().enumerate().take(self.dim) {
+    #[inline(always)]
+    fn center<const K: usize>(&self, q: &[f64; K]) -> [usize; K] {
+        let mut c = [0usize; K];
+        for (a, slot) in c.iter_mut().enumerate() {
             *slot = self.cell_coord(q, a);
         }
         c
     }
 
-    /// Exact nearest two of `q`; `coords` holds the points by id.
-    pub fn nearest_two(&self, coords: &[f64], q: &[f64]) -> Option<NearestTwo> {
-        let dim = self.dim;
+    fn nearest_two_k<const K: usize>(&self, coords: &[f64], q: &[f64]) -> Option<NearestTwo> {
+        let q: &[f64; K] = q.first_chunk()?;
         let center = self.center(q);
         let mut best = BestTwo::EMPTY;
         let mut r = 0;
         loop {
             let inside = self.for_ring(&center, r, |id| {
                 let id = id as usize;
-                best.offer(sq_dist(&coords[id * dim..id * dim + dim], q), id);
+                if let Some(p) = coords[id * K..].first_chunk::<K>() {
+                    best.offer(sq_dist(p, q), id);
+                }
             });
             let gap = self.covered_gap(q, &center, r);
             // Unseen points are at least `gap` away; the margin keeps rounding
@@ -333,9 +363,10 @@ impl Grid {
         }
     }
 
-    /// Whether some point lies within distance `radius` of `q` (inclusive).
-    pub fn any_within(&self, coords: &[f64], q: &[f64], radius: f64) -> bool {
-        let dim = self.dim;
+    fn any_within_k<const K: usize>(&self, coords: &[f64], q: &[f64], radius: f64) -> bool {
+        let Some(q) = q.first_chunk::<K>() else {
+            return false;
+        };
         let center = self.center(q);
         let r2 = radius * radius;
         let mut r = 0;
@@ -343,7 +374,9 @@ impl Grid {
             let mut hit = false;
             let inside = self.for_ring(&center, r, |id| {
                 let id = id as usize;
-                hit |= sq_dist(&coords[id * dim..id * dim + dim], q) <= r2;
+                if let Some(p) = coords[id * K..].first_chunk::<K>() {
+                    hit |= sq_dist(p, q) <= r2;
+                }
             });
             if hit {
                 return true;
@@ -353,6 +386,29 @@ impl Grid {
                 return false;
             }
             r += 1;
+        }
+    }
+
+    /// Exact nearest two of `q`; `coords` holds the points by id.
+    pub fn nearest_two(&self, coords: &[f64], q: &[f64]) -> Option<NearestTwo> {
+        match self.dim {
+            1 => self.nearest_two_k::<1>(coords, q),
+            2 => self.nearest_two_k::<2>(coords, q),
+            3 => self.nearest_two_k::<3>(coords, q),
+            4 => self.nearest_two_k::<4>(coords, q),
+            _ => brute_nearest_two(coords, self.dim, q),
+        }
+    }
+
+    /// Whether some point lies within distance `radius` of `q` (inclusive).
+    pub fn any_within(&self, coords: &[f64], q: &[f64], radius: f64) -> bool {
+        let r2 = radius * radius;
+        match self.dim {
+            1 => self.any_within_k::<1>(coords, q, radius),
+            2 => self.any_within_k::<2>(coords, q, radius),
+            3 => self.any_within_k::<3>(coords, q, radius),
+            4 => self.any_within_k::<4>(coords, q, radius),
+            d => coords.chunks_exact(d).any(|p| sq_dist(p, q) <= r2),
         }
     }
 }

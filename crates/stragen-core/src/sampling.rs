@@ -48,8 +48,11 @@ impl RandomOrder {
 /// Motor Babbling (thesis 6.1.1, DESIGN.md item 6): samples are drawn without
 /// replacement; after the first (random) one, each draw takes `q` random
 /// candidates from the pool of samples not yet presented and returns the one
-/// nearest the previous sample on the eta columns. When the pool is empty it
-/// is refilled and babbling goes on from the last sample.
+/// nearest the previous sample on the eta columns (the first on ties). When
+/// the pool is empty it is refilled and babbling goes on from the last sample.
+///
+/// The pool keeps each unpresented sample's eta coordinates next to its row
+/// number, so a candidate costs one memory access; removal is swap-remove.
 #[derive(Debug, Clone)]
 pub struct MotorBabbling {
     /// Eta columns of every sample, row-major (`k` columns).
@@ -57,7 +60,9 @@ pub struct MotorBabbling {
     k: usize,
     n: usize,
     q: usize,
+    /// Unpresented rows, and their eta coordinates in the same order.
     pool: Vec<u32>,
+    pool_eta: Vec<f64>,
     last: Option<usize>,
 }
 
@@ -67,11 +72,12 @@ impl MotorBabbling {
     pub fn new(eta: Vec<f64>, k: usize, q: usize) -> MotorBabbling {
         let n = eta.len() / k.max(1);
         MotorBabbling {
+            pool: (0..n as u32).collect(),
+            pool_eta: eta.clone(),
             eta,
             k,
             n,
             q: q.max(1),
-            pool: (0..n as u32).collect(),
             last: None,
         }
     }
@@ -90,46 +96,92 @@ impl MotorBabbling {
     pub fn next(&mut self, rng: &mut Rng) -> usize {
         if self.pool.is_empty() {
             self.pool.extend(0..self.n as u32);
+            self.pool_eta.extend_from_slice(&self.eta);
         }
-        let m = self.pool.len();
         let pos = match self.last {
-            None => below(rng, m),
-            Some(prev) => {
-                let k = self.k;
-                let p = &self.eta[prev * k..prev * k + k];
-                let mut best_pos = 0;
-                let mut best_d = f64::INFINITY;
-                if m <= self.q {
-                    // Fewer left than candidates: consider them all.
-                    for (pos, &row) in self.pool.iter().enumerate() {
-                        let d = sq(&self.eta, k, row as usize, p);
-                        if d < best_d {
-                            best_d = d;
-                            best_pos = pos;
-                        }
-                    }
-                } else {
-                    for _ in 0..self.q {
-                        let pos = below(rng, m);
-                        let d = sq(&self.eta, k, self.pool[pos] as usize, p);
-                        if d < best_d {
-                            best_d = d;
-                            best_pos = pos;
-                        }
-                    }
-                }
-                best_pos
-            }
+            None => below(rng, self.pool.len()),
+            Some(prev) => match self.k {
+                1 => self.pick::<1>(prev, rng),
+                2 => self.pick::<2>(prev, rng),
+                3 => self.pick::<3>(prev, rng),
+                4 => self.pick::<4>(prev, rng),
+                _ => self.pick_any(prev, rng),
+            },
         };
         let row = self.pool.swap_remove(pos) as usize;
+        let k = self.k;
+        let last = self.pool.len();
+        if pos != last {
+            self.pool_eta.copy_within(last * k..last * k + k, pos * k);
+        }
+        self.pool_eta.truncate(last * k);
         self.last = Some(row);
         row
     }
-}
 
-#[inline(always)]
-fn sq(eta: &[f64], k: usize, row: usize, p: &[f64]) -> f64 {
-    crate::index::sq_dist(&eta[row * k..row * k + k], p)
+    /// Pool position of the candidate nearest row `prev` (K eta columns).
+    #[inline(always)]
+    fn pick<const K: usize>(&self, prev: usize, rng: &mut Rng) -> usize {
+        let Some(p) = self.eta[prev * K..].first_chunk::<K>() else {
+            return 0;
+        };
+        let m = self.pool.len();
+        let dist = |pos: usize| match self.pool_eta[pos * K..].first_chunk::<K>() {
+            Some(c) => crate::index::sq_dist(c, p),
+            None => f64::INFINITY,
+        };
+        let (mut best_pos, mut best_d) = (0, f64::INFINITY);
+        if m <= self.q {
+            // Fewer left than candidates: consider them all.
+            for pos in 0..m {
+                let d = dist(pos);
+                if d < best_d {
+                    (best_pos, best_d) = (pos, d);
+                }
+            }
+        } else if m <= u32::MAX as usize {
+            // Two candidates from each 64-bit draw (32-bit multiply-shift;
+            // the bias is below m / 2^32).
+            let mut left = self.q;
+            while left > 0 {
+                let r = rng.next_u64();
+                for half in [r & 0xFFFF_FFFF, r >> 32].into_iter().take(left) {
+                    let pos = ((half * m as u64) >> 32) as usize;
+                    let d = dist(pos);
+                    if d < best_d {
+                        (best_pos, best_d) = (pos, d);
+                    }
+                }
+                left = left.saturating_sub(2);
+            }
+        } else {
+            for _ in 0..self.q {
+                let pos = below(rng, m);
+                let d = dist(pos);
+                if d < best_d {
+                    (best_pos, best_d) = (pos, d);
+                }
+            }
+        }
+        best_pos
+    }
+
+    /// [`MotorBabbling::pick`] for any number of columns.
+    fn pick_any(&self, prev: usize, rng: &mut Rng) -> usize {
+        let k = self.k;
+        let p = &self.eta[prev * k..prev * k + k];
+        let m = self.pool.len();
+        let all = m <= self.q;
+        let (mut best_pos, mut best_d) = (0, f64::INFINITY);
+        for i in 0..if all { m } else { self.q } {
+            let pos = if all { i } else { below(rng, m) };
+            let d = crate::index::sq_dist(&self.pool_eta[pos * k..pos * k + k], p);
+            if d < best_d {
+                (best_pos, best_d) = (pos, d);
+            }
+        }
+        best_pos
+    }
 }
 
 #[cfg(test)]
