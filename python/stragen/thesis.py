@@ -1,0 +1,233 @@
+"""Reproduce the thesis's comparison (chapter 7): Tables 7 and 8 and Figures
+26-36, for the two-link arm and the PUMA 560.
+
+``stragen thesis --out DIR`` calls :func:`run`. Every model is trained with the
+section 7.1 parameters; how each row was produced is written into the report.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from stragen import datasets
+from stragen.models import GNG, GWR, Stragen
+
+__all__ = ["THESIS", "Run", "run", "train_all"]
+
+#: The printed values (thesis Tables 7 and 8; section 7.1.1 for the PUMA 560).
+THESIS: dict[str, Any] = {
+    "table7": {
+        "GNG": {"validation_error": 0.31704, "nodes": 202, "edges": 449},
+        "GWR": {"validation_error": 0.12954, "nodes": 414, "edges": 758},
+        "STRAGEN on-line": {"validation_error": 0.10389, "nodes": 418, "edges": 879},
+    },
+    "table8": {
+        "iterations": [1, 2000, 10000, 40000],
+        "GNG": [1.40157, 1.15011, 0.61188, 0.31704],
+        "GWR": [0.74274, 0.41052, 0.19818, 0.12954],
+        "STRAGEN": [2.66229, 0.17573, 0.11913, 0.10389],
+    },
+    "puma": {
+        "GNG": {"validation_error": 0.5670, "nodes": 427, "t_max": 85_000},
+        "GWR": {"validation_error": 0.5025, "nodes": 752, "t_max": 10_000},
+        "STRAGEN on-line": {"validation_error": 0.4868, "nodes": 778, "t_max": 10_000},
+    },
+}
+
+MODELS = ("GNG", "GWR", "STRAGEN on-line", "STRAGEN off-line")
+
+
+@dataclasses.dataclass
+class Run:
+    """One trained model and its measures."""
+
+    robot: str
+    model: str
+    seed: int
+    setting: str
+    t_max: int
+    net: Any
+    validation_error: float
+    seconds: float
+
+    @property
+    def nodes(self) -> int:
+        return self.net.n_nodes
+
+    @property
+    def edges(self) -> int:
+        return self.net.n_edges
+
+
+def _schedule(robot: str, quick: bool) -> dict[str, int]:
+    """Training iterations per model (thesis 7.1 and 7.1.1; a tenth with --quick)."""
+    if robot == "two-link":
+        t = {m: 40_000 for m in MODELS}
+    else:
+        t = {"GNG": 85_000, "GWR": 10_000, "STRAGEN on-line": 10_000, "STRAGEN off-line": 10_000}
+    return {m: max(v // 10, 1000) if quick else v for m, v in t.items()}
+
+
+def train_all(
+    robot: str,
+    seed: int,
+    *,
+    quick: bool = False,
+    validation_iterations: int | None = None,
+    progress: bool = False,
+) -> list[Run]:
+    """Train the four models of the comparison on one robot's dataset.
+
+    GNG learns on the full raw state vector with angles in degrees and GWR on
+    the effector position (DESIGN.md item 5: the printed Table 7 is consistent
+    with these settings); STRAGEN uses the effector group as neighbourhood and
+    activity criterion (thesis 7.1, criterion DE). Validation error is
+    measured on the effector group, in raw units, over ``validation_iterations``
+    Motor-Babbling samples (thesis 7.1.3: I = 40000).
+    """
+    if robot == "two-link":
+        data_rad = datasets.two_link(seed=seed)
+        data_deg = datasets.two_link(seed=seed, degrees=True)
+    elif robot == "puma560":
+        data_rad = datasets.puma560(seed=seed)
+        data_deg = datasets.puma560(seed=seed, degrees=True)
+    else:
+        raise ValueError(f"unknown robot {robot!r}: expected 'two-link' or 'puma560'")
+    schedule = _schedule(robot, quick)
+    iters = validation_iterations or (4_000 if quick else 40_000)
+    specs: list[tuple[str, Any, Any, str]] = [
+        ("GNG", GNG(seed=seed), data_deg, "full raw vector, angles in degrees, random order"),
+        ("GWR", GWR(features=["effector"], seed=seed), data_rad, "effector position, random order"),
+        (
+            "STRAGEN on-line",
+            Stragen(neighborhood="effector", activity=["effector"], online=True, seed=seed),
+            data_rad,
+            "eta = zeta = effector, Motor Babbling Q = 100",
+        ),
+        (
+            "STRAGEN off-line",
+            Stragen(neighborhood="effector", activity=["effector"], online=False, seed=seed),
+            data_rad,
+            "eta = zeta = effector, pruning for t_max draws",
+        ),
+    ]
+    runs = []
+    for name, net, data, setting in specs:
+        start = time.perf_counter()
+        net.fit(data, schedule[name], progress=progress)
+        seconds = time.perf_counter() - start
+        err = net.validation_error(data, iters, group="effector")
+        runs.append(Run(robot, name, seed, setting, schedule[name], net, err, seconds))
+    return runs
+
+
+def _mean_spread(values: list[float], fmt: str) -> str:
+    arr = np.asarray(values, dtype=float)
+    if arr.size == 1:
+        return format(arr[0], fmt)
+    return f"{format(arr.mean(), fmt)} ± {format(arr.std(ddof=1), fmt)}"
+
+
+def _history_at(net: Any, iteration: int) -> float:
+    """Validation error recorded at ``iteration`` (the first record for 1)."""
+    h = net.history
+    its = np.asarray(h["iteration"])
+    if its.size == 0:
+        return float("nan")
+    if iteration <= its[0]:
+        return float(h["validation_error"][0])
+    hit = np.nonzero(its == iteration)[0]
+    return float(h["validation_error"][hit[0]]) if hit.size else float("nan")
+
+
+def report(runs: list[Run], figures: list[str], quick: bool, seconds: float) -> str:
+    """The markdown report: Tables 7 and 8 and the PUMA 560 table beside the thesis."""
+    seeds = sorted({r.seed for r in runs})
+    lines = [
+        "# stragen: reproduction of the thesis's comparison",
+        "",
+        f"Seeds: {', '.join(map(str, seeds))}. "
+        + ("**Quick run**: a tenth of the iterations and validation samples; numbers are not comparable to the thesis. " if quick else "")
+        + f"Total time {seconds:.1f} s. Values are mean ± sample standard deviation over seeds.",
+        "",
+    ]
+
+    def table(robot: str, printed: dict[str, dict[str, float]], title: str) -> None:
+        lines.extend([f"## {title}", "", "| model | setting | t_max | validation error | thesis | nodes | thesis | edges | thesis |", "|---|---|---|---|---|---|---|---|---|"])
+        for model in MODELS:
+            rs = [r for r in runs if r.robot == robot and r.model == model]
+            if not rs:
+                continue
+            ref = printed.get(model, {})
+            lines.append(
+                f"| {model} | {rs[0].setting} | {rs[0].t_max} | "
+                f"{_mean_spread([r.validation_error for r in rs], '.5f')} | {ref.get('validation_error', '–')} | "
+                f"{_mean_spread([r.nodes for r in rs], '.1f')} | {ref.get('nodes', '–')} | "
+                f"{_mean_spread([r.edges for r in rs], '.1f')} | {ref.get('edges', '–')} |"
+            )
+        lines.append("")
+
+    table("two-link", THESIS["table7"], "Table 7: two-link arm")
+    its = THESIS["table8"]["iterations"]
+    lines.extend(
+        [
+            "## Table 8: validation error against iterations (two-link arm)",
+            "",
+            "The thesis's column '1' is read as the first history record (iteration 500; DESIGN.md item 11).",
+            "",
+            "| iterations | " + " | ".join(f"{m} | thesis" for m in ("GNG", "GWR", "STRAGEN")) + " |",
+            "|---|" + "---|" * 6,
+        ]
+    )
+    for k, it in enumerate(its):
+        cells = []
+        for m, printed in (("GNG", "GNG"), ("GWR", "GWR"), ("STRAGEN on-line", "STRAGEN")):
+            rs = [r for r in runs if r.robot == "two-link" and r.model == m]
+            vals = [_history_at(r.net, it) for r in rs]
+            vals = [v for v in vals if np.isfinite(v)]
+            cells.append(_mean_spread(vals, ".5f") if vals else "–")
+            cells.append(str(THESIS["table8"][printed][k]))
+        lines.append(f"| {it} | " + " | ".join(cells) + " |")
+    lines.append("")
+    table("puma560", THESIS["puma"], "PUMA 560 (thesis 7.1.1)")
+    lines.extend(["## Figures", ""])
+    lines.extend(f"![{f}]({f})" for f in figures)
+    lines.append("")
+    return "\n".join(lines)
+
+
+def run(
+    out: str | Path,
+    *,
+    seeds: int = 1,
+    quick: bool = False,
+    progress: bool = True,
+    log: Callable[[str], None] = print,
+) -> Path:
+    """Run the whole comparison and write ``out/report.md`` and the figures.
+
+    Returns the report's path.
+    """
+    from stragen import plot
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    if seeds < 1:
+        raise ValueError(f"seeds must be at least 1, got {seeds}")
+    start = time.perf_counter()
+    runs: list[Run] = []
+    for robot in ("two-link", "puma560"):
+        for seed in range(seeds):
+            log(f"training on {robot}, seed {seed}")
+            runs.extend(train_all(robot, seed, quick=quick, progress=progress))
+    figures = plot.thesis_figures([r for r in runs if r.seed == 0], out)
+    text = report(runs, [Path(f).name for f in figures], quick, time.perf_counter() - start)
+    path = out / "report.md"
+    path.write_text(text, encoding="utf-8")
+    return path
