@@ -3,8 +3,9 @@
 
 from __future__ import annotations
 
-from stragen import exceptions
+from stragen import datasets, exceptions, robots
 from stragen._core import __version__
+from stragen.datasets import Dataset
 from stragen.exceptions import StragenError
 
-__all__ = ["__version__", "exceptions", "StragenError"]
+__all__ = ["__version__", "exceptions", "StragenError", "robots", "datasets", "Dataset"]

@@ -1,0 +1,125 @@
+"""Matplotlib figures of stragen's datasets.
+
+Figures are built with :class:`matplotlib.figure.Figure` directly, not through
+``pyplot``: nothing here selects a GUI backend or touches pyplot's global
+state, so the functions work on machines without a display (saving a PNG
+renders with Agg) and in notebooks alike. Every function takes an optional
+``ax`` to draw into and returns the Figure.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from stragen.datasets import Dataset
+from stragen.exceptions import LayoutError, UnknownGroupError
+
+__all__ = ["scatter", "dataset_figure"]
+
+
+def _figure_and_axes(ax: Axes | None, three_d: bool) -> tuple[Figure, Axes]:
+    if ax is not None:
+        fig = ax.get_figure()
+        if three_d and getattr(ax, "name", "") != "3d":
+            raise LayoutError("a 3-D group needs an ax made with projection='3d'")
+        return fig, ax  # type: ignore[return-value]
+    fig = Figure(figsize=(6.4, 5.6) if three_d else (6.0, 5.4), layout="constrained")
+    if three_d:
+        import mpl_toolkits.mplot3d  # noqa: F401  (registers the "3d" projection)
+
+        return fig, fig.add_subplot(projection="3d")
+    return fig, fig.add_subplot()
+
+
+def scatter(
+    ds: Dataset,
+    group: str = "effector",
+    ax: Axes | None = None,
+    *,
+    title: str | None = None,
+    **kwargs: Any,
+) -> Figure:
+    """Scatter plot of one group of a dataset: 2-D for two columns, 3-D for three.
+
+    With the defaults this draws thesis Figure 4 (two-link effector
+    positions) or Figure 7 (PUMA 560 effector positions in 3-D).
+
+    Parameters
+    ----------
+    ds : Dataset
+        The data.
+    group : str, default "effector"
+        A group of two or three columns.
+    ax : matplotlib Axes, optional
+        Axes to draw into (a 3-D group needs ``projection="3d"``); a new
+        Figure by default.
+    title : str, optional
+        Axes title; by default says how many points and what they are.
+    **kwargs
+        Passed to ``Axes.scatter`` (defaults: ``s=2``, ``alpha=0.7``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    UnknownGroupError
+        ``group`` is not in the dataset.
+    LayoutError
+        The group does not have two or three columns, or a 2-D ``ax`` was
+        given for a 3-D group.
+    """
+    if group not in ds.groups:
+        raise UnknownGroupError(f"unknown group {group!r}; groups: {list(ds.groups)}")
+    cols = ds.groups[group]
+    if len(cols) not in (2, 3):
+        raise LayoutError(f"group {group!r} has {len(cols)} columns; a scatter plot needs 2 or 3")
+    three_d = len(cols) == 3
+    fig, axes = _figure_and_axes(ax, three_d)
+    values = ds.data[:, cols]
+    style = {"s": 2, "alpha": 0.7, "linewidths": 0}
+    style.update(kwargs)
+    axes.scatter(*values.T, **style)
+    unit = ds.units.get(group, "")
+    suffix = f" ({unit})" if unit else ""
+    axes.set_xlabel(ds.columns[cols[0]] + suffix)
+    axes.set_ylabel(ds.columns[cols[1]] + suffix)
+    if three_d:
+        axes.set_zlabel(ds.columns[cols[2]] + suffix)  # type: ignore[attr-defined]
+        if len(values):
+            extent = np.ptp(values, axis=0)
+            extent = np.maximum(extent, 0.05 * extent.max() + 1e-12)
+            axes.set_box_aspect(tuple(extent))  # type: ignore[arg-type]
+    else:
+        axes.set_aspect("equal", adjustable="datalim")
+        axes.grid(True, linewidth=0.3)
+    if title is None:
+        robot = ds.meta.get("robot", "")
+        title = f"{len(ds)} {group} positions" + (f", {robot}" if robot else "")
+    axes.set_title(title)
+    return fig
+
+
+def dataset_figure(ds: Dataset, ax: Axes | None = None) -> Figure:
+    """The thesis-style figure of a dataset: its effector positions.
+
+    Thesis Figure 4 for :func:`stragen.datasets.two_link`, Figure 7 for
+    :func:`stragen.datasets.puma560`.
+
+    Parameters
+    ----------
+    ds : Dataset
+        A dataset with an ``effector`` group of two or three columns.
+    ax : matplotlib Axes, optional
+        Axes to draw into.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    return scatter(ds, "effector", ax=ax)

@@ -1,0 +1,1006 @@
+"""Serial robot arms described by Denavit-Hartenberg tables, with forward
+kinematics vectorised over configurations in numpy.
+
+A :class:`DHRobot` is a chain of :class:`Link` rows in the standard
+(Denavit-Hartenberg, Spong, Corke) or the modified (Craig) convention:
+
+* standard: ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``,
+* modified: ``A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)``; row ``i``
+  of a modified table holds ``a_{i-1}`` and ``alpha_{i-1}`` in its ``a`` and
+  ``alpha`` fields.
+
+The effector pose is ``base @ A_1 @ ... @ A_n @ tool``. Joint variables are in
+radians (revolute) or in the robot's length unit (prismatic). Configurations
+``q`` are ``(N, dof)`` arrays; a 1-D ``q`` of length ``dof`` is one
+configuration and the results lose their leading axis (for a one-joint robot
+pass ``(N, 1)`` to mean N configurations).
+
+Computation walks the chain once for all N configurations: the loop runs over
+the joints, never over configurations, and each step updates the columns of
+the accumulated transform with explicit element formulas on ``(3, N)``
+arrays (no 4x4 matrix products).
+
+Each robot also names a few **landmarks**: points fixed in one of its frames
+whose positions make the columns of the datasets (``elbow``, ``wrist``,
+``effector``, see :mod:`stragen.datasets`). Converting a table between
+conventions (:meth:`DHRobot.to_modified`, :meth:`DHRobot.to_standard`)
+changes the frames but keeps every landmark and the effector pose.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from stragen.exceptions import InvalidParameterError, NonFiniteError, ShapeError
+
+__all__ = [
+    "Link",
+    "Landmark",
+    "DHRobot",
+    "TwoLink",
+    "Puma560",
+    "CONVENTIONS",
+    "JOINT_TYPES",
+]
+
+CONVENTIONS = ("standard", "modified")
+"""The Denavit-Hartenberg conventions :class:`DHRobot` understands."""
+
+JOINT_TYPES = ("revolute", "prismatic")
+"""The joint types a :class:`Link` may have."""
+
+FULL_CIRCLE = (-math.pi, math.pi)
+"""Limits of a revolute joint that has none: the half-open range [-pi, pi)."""
+
+ArrayLike = npt.ArrayLike
+FloatArray = npt.NDArray[np.float64]
+
+
+def _finite_float(value: Any, what: str) -> float:
+    """``value`` as a finite float, or an :class:`InvalidParameterError` naming ``what``."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InvalidParameterError(f"{what} must be a real number, got {value!r}")
+    out = float(value)
+    if not math.isfinite(out):
+        raise InvalidParameterError(f"{what} must be finite, got {out}")
+    return out
+
+
+def _limits(value: Any, what: str) -> tuple[float, float] | None:
+    """A ``(low, high)`` pair of finite floats with low < high, or None."""
+    if value is None:
+        return None
+    try:
+        low, high = value
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{what} must be a pair (low, high), got {value!r}") from None
+    low = _finite_float(low, f"{what} low")
+    high = _finite_float(high, f"{what} high")
+    if not low < high:
+        raise InvalidParameterError(f"{what} must have low < high, got ({low}, {high})")
+    return (low, high)
+
+
+@dataclass(frozen=True)
+class Link:
+    """One row of a Denavit-Hartenberg table.
+
+    Parameters
+    ----------
+    a : float
+        Link length: ``a_i`` in the standard convention, ``a_{i-1}`` in the
+        modified one (robot length unit).
+    alpha : float
+        Link twist in radians: ``alpha_i`` (standard) or ``alpha_{i-1}``
+        (modified).
+    d : float
+        Link offset along z (robot length unit). For a prismatic joint this is
+        the offset added to the joint variable: ``d = q + d``.
+    theta_offset : float, default 0.0
+        Joint angle offset in radians. For a revolute joint
+        ``theta = q + theta_offset``; for a prismatic joint it is the fixed
+        joint angle.
+    joint : {"revolute", "prismatic"}, default "revolute"
+        Which parameter the joint variable drives: ``theta`` or ``d``.
+    qlim : (float, float) or None, default None
+        Joint limits ``(low, high)`` of the joint variable ``q`` (before the
+        offset). None: the full circle ``[-pi, pi)`` for a revolute joint, no
+        limits for a prismatic one.
+
+    Raises
+    ------
+    InvalidParameterError
+        A field that is not a finite number, an unknown joint type, or limits
+        with ``low >= high``.
+    """
+
+    a: float
+    alpha: float
+    d: float
+    theta_offset: float = 0.0
+    joint: Literal["revolute", "prismatic"] = "revolute"
+    qlim: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("a", "alpha", "d", "theta_offset"):
+            object.__setattr__(self, name, _finite_float(getattr(self, name), f"link {name}"))
+        if self.joint not in JOINT_TYPES:
+            raise InvalidParameterError(
+                f"link joint must be one of {JOINT_TYPES}, got {self.joint!r}"
+            )
+        object.__setattr__(self, "qlim", _limits(self.qlim, "link qlim"))
+
+    @property
+    def is_revolute(self) -> bool:
+        """True for a revolute joint."""
+        return self.joint == "revolute"
+
+    @classmethod
+    def coerce(cls, row: Link | Mapping[str, Any] | Sequence[Any]) -> Link:
+        """Convert a table row to a :class:`Link`.
+
+        Parameters
+        ----------
+        row : Link, mapping or sequence
+            A :class:`Link`; a mapping with the field names as keys
+            (``offset`` is accepted for ``theta_offset``); or a sequence
+            ``(a, alpha, d[, theta_offset[, joint[, qlim]]])``.
+
+        Returns
+        -------
+        Link
+
+        Raises
+        ------
+        InvalidParameterError
+            A row of another type, unknown keys, or invalid fields.
+        """
+        if isinstance(row, Link):
+            return row
+        if isinstance(row, Mapping):
+            fields = dict(row)
+            if "offset" in fields:
+                if "theta_offset" in fields:
+                    raise InvalidParameterError("link row gives both 'offset' and 'theta_offset'")
+                fields["theta_offset"] = fields.pop("offset")
+            allowed = {"a", "alpha", "d", "theta_offset", "joint", "qlim"}
+            unknown = sorted(set(fields) - allowed)
+            if unknown:
+                raise InvalidParameterError(
+                    f"unknown link field(s) {unknown}; allowed: {sorted(allowed)}"
+                )
+            missing = sorted({"a", "alpha", "d"} - set(fields))
+            if missing:
+                raise InvalidParameterError(f"link row is missing field(s) {missing}")
+            return cls(**fields)
+        if isinstance(row, (str, bytes)) or not isinstance(row, Sequence | np.ndarray):
+            raise InvalidParameterError(
+                f"a link row must be a Link, a mapping or a sequence (a, alpha, d, ...), got {row!r}"
+            )
+        values = list(row)
+        if not 3 <= len(values) <= 6:
+            raise InvalidParameterError(
+                "a link row sequence must be (a, alpha, d[, theta_offset[, joint[, qlim]]]), "
+                f"got {len(values)} values"
+            )
+        return cls(*values)
+
+
+@dataclass(frozen=True)
+class Landmark:
+    """A point fixed in one frame of a robot.
+
+    Parameters
+    ----------
+    frame : int
+        Frame index, as in :meth:`DHRobot.frames`: 0 is the base frame,
+        ``i`` the frame of link ``i`` (``dof`` the last one).
+    point : (3,) float
+        Coordinates of the point in that frame (robot length unit).
+    """
+
+    frame: int
+    point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.frame, bool) or not isinstance(self.frame, (int, np.integer)):
+            raise InvalidParameterError(f"landmark frame must be an integer, got {self.frame!r}")
+        object.__setattr__(self, "frame", int(self.frame))
+        p = np.asarray(self.point, dtype=np.float64)
+        if p.shape != (3,):
+            raise ShapeError(f"landmark point must have 3 coordinates, got shape {p.shape}")
+        if not np.all(np.isfinite(p)):
+            raise NonFiniteError(f"landmark point must be finite, got {p.tolist()}")
+        object.__setattr__(self, "point", tuple(float(v) for v in p))
+
+
+def _transform(value: ArrayLike | None, what: str) -> FloatArray:
+    """A validated homogeneous 4x4 transform (identity for None)."""
+    if value is None:
+        return np.eye(4)
+    try:
+        t = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{what} must be a 4x4 numeric array") from None
+    if t.shape != (4, 4):
+        raise ShapeError(f"{what} must be a 4x4 homogeneous transform, got shape {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise NonFiniteError(f"{what} holds NaN or infinite values")
+    if not np.array_equal(t[3], [0.0, 0.0, 0.0, 1.0]):
+        raise InvalidParameterError(f"{what} must have last row [0, 0, 0, 1], got {t[3].tolist()}")
+    r = t[:3, :3]
+    if not np.allclose(r @ r.T, np.eye(3), atol=1e-9) or np.linalg.det(r) < 0:
+        raise InvalidParameterError(f"{what} must have a rotation (orthonormal, det +1) block")
+    t.setflags(write=False)
+    return t
+
+
+def _rx(alpha: float) -> FloatArray:
+    c, s = math.cos(alpha), math.sin(alpha)
+    return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
+
+
+def _tx(a: float) -> FloatArray:
+    t = np.eye(4)
+    t[0, 3] = a
+    return t
+
+
+_EYE4 = np.eye(4)
+
+_BLOCK = 8192
+"""Configurations per block in the kinematics: the working arrays of a
+block stay in cache (measured fastest between 4096 and 16384)."""
+
+
+def _axpy(p: FloatArray, axis: FloatArray, c: float, tmp: FloatArray) -> None:
+    """``p += c * axis`` in place, using ``tmp`` as scratch."""
+    np.multiply(axis, c, out=tmp)
+    p += tmp
+
+
+def _rotate_pair(y: FloatArray, z: FloatArray, c: float, s: float, u: FloatArray, tmp: FloatArray) -> None:
+    """``(y, z) <- (c y + s z, c z - s y)`` in place: right-multiplying by Rx."""
+    if s == 0.0 and c == 1.0:
+        return
+    np.multiply(y, c, out=u)
+    np.multiply(z, s, out=tmp)
+    u += tmp
+    np.multiply(z, c, out=tmp)
+    np.multiply(y, s, out=z)
+    np.subtract(tmp, z, out=z)
+    y[:] = u
+
+
+class DHRobot:
+    """A serial arm described by a Denavit-Hartenberg table.
+
+    Parameters
+    ----------
+    rows : sequence of Link, mapping or sequence
+        The table, one row per joint, base to tip (see :meth:`Link.coerce`).
+    convention : {"standard", "modified"}, default "standard"
+        How the rows are read (see the module docstring).
+    base : (4, 4) array_like, optional
+        Pose of frame 0 in the world frame (identity by default).
+    tool : (4, 4) array_like, optional
+        Pose of the effector in the last link frame (identity by default).
+    qlim : (dof, 2) array_like, optional
+        Joint limits; overrides the links' own ``qlim``.
+    name : str, default "robot"
+        A name, recorded in datasets' metadata.
+    unit : str, default "m"
+        The length unit of ``a``, ``d`` and the positions.
+    landmarks : mapping of str to Landmark or (frame, point), optional
+        Named points that make the dataset columns, in order. An
+        ``effector`` landmark (the tool point) is always present and comes
+        last unless given explicitly.
+    axes : {"xyz", "xy"}, default "xyz"
+        The coordinates of the landmarks that datasets record (a planar arm
+        records ``x`` and ``y``).
+
+    Raises
+    ------
+    InvalidParameterError
+        An empty table, an unknown convention or axes, or invalid rows.
+    ShapeError
+        ``qlim``, ``base`` or ``tool`` of the wrong shape.
+    NonFiniteError
+        Non-finite ``base`` or ``tool``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from stragen.robots import DHRobot
+    >>> arm = DHRobot([(1.0, 0.0, 0.0), (1.0, 0.0, 0.0)])
+    >>> arm.fk([0.0, np.pi / 2])[:3, 3].round(12)
+    array([1., 1., 0.])
+    """
+
+    def __init__(
+        self,
+        rows: Iterable[Link | Mapping[str, Any] | Sequence[Any]],
+        convention: str = "standard",
+        base: ArrayLike | None = None,
+        tool: ArrayLike | None = None,
+        qlim: ArrayLike | None = None,
+        name: str = "robot",
+        unit: str = "m",
+        landmarks: Mapping[str, Landmark | tuple[int, Sequence[float]]] | None = None,
+        axes: str = "xyz",
+    ) -> None:
+        if convention not in CONVENTIONS:
+            raise InvalidParameterError(
+                f"convention must be one of {CONVENTIONS}, got {convention!r}"
+            )
+        if isinstance(rows, (str, bytes, Mapping)):
+            raise InvalidParameterError("rows must be a sequence of link rows")
+        links = tuple(Link.coerce(r) for r in rows)
+        if not links:
+            raise InvalidParameterError("a robot needs at least one link row")
+        if axes not in ("xyz", "xy"):
+            raise InvalidParameterError(f"axes must be 'xyz' or 'xy', got {axes!r}")
+        self._links = links
+        self._convention = convention
+        self._base = _transform(base, "base")
+        self._tool = _transform(tool, "tool")
+        self._name = str(name)
+        self._unit = str(unit)
+        self._axes = axes
+        self._qlim = self._make_qlim(qlim)
+        self._landmarks = self._make_landmarks(landmarks)
+        # Per-joint constants, precomputed once.
+        self._ca = np.array([math.cos(link.alpha) for link in links])
+        self._sa = np.array([math.sin(link.alpha) for link in links])
+
+    # ----------------------------------------------------------------- setup
+
+    def _make_qlim(self, qlim: ArrayLike | None) -> FloatArray:
+        dof = len(self._links)
+        if qlim is None:
+            out = np.empty((dof, 2))
+            for i, link in enumerate(self._links):
+                if link.qlim is not None:
+                    out[i] = link.qlim
+                elif link.is_revolute:
+                    out[i] = FULL_CIRCLE
+                else:
+                    out[i] = (-np.inf, np.inf)
+        else:
+            try:
+                out = np.array(qlim, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise InvalidParameterError("qlim must be a numeric (dof, 2) array") from None
+            if out.shape != (dof, 2):
+                raise ShapeError(f"qlim must have shape ({dof}, 2), got {out.shape}")
+            if not np.all(np.isfinite(out)):
+                raise NonFiniteError("qlim holds NaN or infinite values")
+            bad = np.flatnonzero(out[:, 0] >= out[:, 1])
+            if bad.size:
+                raise InvalidParameterError(
+                    f"qlim must have low < high; joint {int(bad[0]) + 1} has {out[bad[0]].tolist()}"
+                )
+        out.setflags(write=False)
+        return out
+
+    def _make_landmarks(
+        self, landmarks: Mapping[str, Landmark | tuple[int, Sequence[float]]] | None
+    ) -> dict[str, Landmark]:
+        out: dict[str, Landmark] = {}
+        for key, value in (landmarks or {}).items():
+            if not isinstance(key, str) or not key:
+                raise InvalidParameterError(f"landmark names must be non-empty strings, got {key!r}")
+            mark = value if isinstance(value, Landmark) else Landmark(*value)
+            if not 0 <= mark.frame <= self.dof:
+                raise InvalidParameterError(
+                    f"landmark {key!r} is in frame {mark.frame}; frames are 0..{self.dof}"
+                )
+            out[key] = mark
+        if "effector" not in out:
+            out["effector"] = Landmark(self.dof, tuple(self._tool[:3, 3]))
+        return out
+
+    # ------------------------------------------------------------ properties
+
+    @property
+    def links(self) -> tuple[Link, ...]:
+        """The table rows, base to tip."""
+        return self._links
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+        return len(self._links)
+
+    @property
+    def convention(self) -> str:
+        """``"standard"`` or ``"modified"``."""
+        return self._convention
+
+    @property
+    def base(self) -> FloatArray:
+        """Pose of frame 0 in the world frame, (4, 4), read-only."""
+        return self._base
+
+    @property
+    def tool(self) -> FloatArray:
+        """Pose of the effector in the last link frame, (4, 4), read-only."""
+        return self._tool
+
+    @property
+    def qlim(self) -> FloatArray:
+        """Joint limits, ``(dof, 2)`` read-only array of ``(low, high)``.
+
+        A revolute joint without limits has the full circle ``[-pi, pi)``; a
+        prismatic joint without limits has ``(-inf, inf)``.
+        """
+        return self._qlim
+
+    @property
+    def name(self) -> str:
+        """The robot's name."""
+        return self._name
+
+    @property
+    def unit(self) -> str:
+        """Length unit of the table and of every position."""
+        return self._unit
+
+    @property
+    def axes(self) -> str:
+        """Coordinates the datasets record for each landmark: ``"xyz"`` or ``"xy"``."""
+        return self._axes
+
+    @property
+    def landmarks(self) -> dict[str, Landmark]:
+        """Named points (``elbow``, ``wrist``, ``effector``...), in column order."""
+        return dict(self._landmarks)
+
+    @property
+    def joint_types(self) -> tuple[str, ...]:
+        """``"revolute"`` or ``"prismatic"`` for each joint."""
+        return tuple(link.joint for link in self._links)
+
+    def __repr__(self) -> str:
+        return (
+            f"{type(self).__name__}(name={self._name!r}, dof={self.dof}, "
+            f"convention={self._convention!r}, unit={self._unit!r})"
+        )
+
+    def table(self) -> list[dict[str, Any]]:
+        """The table as a list of dicts (one per row), e.g. for printing."""
+        return [
+            {
+                "a": link.a,
+                "alpha": link.alpha,
+                "d": link.d,
+                "theta_offset": link.theta_offset,
+                "joint": link.joint,
+                "qlim": tuple(float(v) for v in self._qlim[i]),
+            }
+            for i, link in enumerate(self._links)
+        ]
+
+    # ------------------------------------------------------------ kinematics
+
+    def _check_q(self, q: ArrayLike) -> tuple[FloatArray, bool]:
+        """Validate ``q``; return it as ``(N, dof)`` and whether it was 1-D."""
+        try:
+            arr = np.asarray(q, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InvalidParameterError("q must be a numeric array of joint variables") from None
+        single = arr.ndim == 1
+        if single:
+            arr = arr[None, :]
+        if arr.ndim != 2 or arr.shape[1] != self.dof:
+            raise ShapeError(
+                f"q must have shape (N, {self.dof}) or ({self.dof},) for this {self.dof}-joint "
+                f"robot, got {np.shape(q)}"
+            )
+        if not np.all(np.isfinite(arr)):
+            rows, cols = np.nonzero(~np.isfinite(arr))
+            raise NonFiniteError(
+                f"q holds a non-finite joint value ({arr[rows[0], cols[0]]}) at row {int(rows[0])}, "
+                f"joint {int(cols[0]) + 1}"
+            )
+        return arr, single
+
+    def _walk(self, q: FloatArray) -> Iterator[FloatArray]:
+        """Yield the poses of frames 0..dof for a block of configurations.
+
+        ``q`` is a validated ``(n, dof)`` block. Each pose is one
+        ``(4, 3, n)`` buffer: the rotation's columns x, y, z and the origin
+        p, each ``(3, n)``. The same buffer is updated in place from one
+        frame to the next: callers copy what they keep.
+        """
+        n = q.shape[0]
+        pose = np.empty((4, 3, n))
+        pose[:] = self._base[:3, :].T[:, :, None]
+        x, y, z, p = pose
+        yield pose
+        u = np.empty((3, n))
+        v = np.empty((3, n))
+        tmp = np.empty((3, n))
+        ct = np.empty(n)
+        st = np.empty(n)
+        var = np.empty(n)
+        standard = self._convention == "standard"
+        for i, link in enumerate(self._links):
+            ca, sa = float(self._ca[i]), float(self._sa[i])
+            d: float | FloatArray
+            if link.is_revolute:
+                np.add(q[:, i], link.theta_offset, out=var)
+                np.cos(var, out=ct)
+                np.sin(var, out=st)
+                d = link.d
+            else:
+                ct.fill(math.cos(link.theta_offset))
+                st.fill(math.sin(link.theta_offset))
+                np.add(q[:, i], link.d, out=var)
+                d = var
+            if not standard:
+                # T @ Rx(alpha) Tx(a): rotate y, z about x, then move along x.
+                _rotate_pair(y, z, ca, sa, u, tmp)
+                if link.a:
+                    _axpy(p, x, link.a, tmp)
+            # T @ Rz(theta) Tz(d): rotate x, y about z, then move along z.
+            np.multiply(x, ct, out=u)
+            np.multiply(y, st, out=tmp)
+            u += tmp
+            np.multiply(y, ct, out=v)
+            np.multiply(x, st, out=tmp)
+            v -= tmp
+            x[:] = u
+            y[:] = v
+            if link.is_revolute:
+                if d:
+                    _axpy(p, z, d, tmp)
+            else:
+                np.multiply(z, d, out=tmp)
+                p += tmp
+            if standard:
+                # T @ Tx(a) Rx(alpha): move along x, then rotate y, z about x.
+                if link.a:
+                    _axpy(p, x, link.a, tmp)
+                _rotate_pair(y, z, ca, sa, u, tmp)
+            yield pose
+
+    def _blocks(self, n: int) -> Iterator[slice]:
+        """Row slices of at most ``_BLOCK`` configurations covering ``0..n``."""
+        for start in range(0, n, _BLOCK):
+            yield slice(start, min(start + _BLOCK, n))
+
+    def _apply_tool(self, pose: FloatArray) -> None:
+        """Right-multiply a ``(4, 3, n)`` pose buffer by the tool, in place."""
+        t = self._tool
+        if np.array_equal(t, _EYE4):
+            return
+        x, y, z, p = pose
+        cols = [x * t[0, j] + y * t[1, j] + z * t[2, j] for j in range(4)]
+        p += cols[3]
+        x[:], y[:], z[:] = cols[0], cols[1], cols[2]
+
+    def frames(self, q: ArrayLike) -> FloatArray:
+        """Poses of every frame, base to last link.
+
+        Parameters
+        ----------
+        q : (N, dof) or (dof,) array_like
+            Joint variables (radians for revolute joints).
+
+        Returns
+        -------
+        ndarray, (N, dof + 1, 4, 4) or (dof + 1, 4, 4)
+            ``frames[:, 0]`` is the base pose, ``frames[:, i]`` is
+            ``base @ A_1 @ ... @ A_i``. The tool is not applied:
+            ``fk(q) == frames(q)[:, -1] @ tool``.
+
+        Raises
+        ------
+        ShapeError, NonFiniteError, InvalidParameterError
+            ``q`` of the wrong shape or number of joints, non-finite or not
+            numeric.
+        """
+        arr, single = self._check_q(q)
+        out = np.empty((arr.shape[0], self.dof + 1, 4, 4))
+        out[:, :, 3, :3] = 0.0
+        out[:, :, 3, 3] = 1.0
+        for rows in self._blocks(arr.shape[0]):
+            for k, pose in enumerate(self._walk(arr[rows])):
+                out[rows, k, :3, :] = pose.transpose(2, 1, 0)
+        return out[0] if single else out
+
+    def fk(self, q: ArrayLike) -> FloatArray:
+        """Effector pose, ``base @ A_1 @ ... @ A_n @ tool``.
+
+        Parameters
+        ----------
+        q : (N, dof) or (dof,) array_like
+            Joint variables (radians for revolute joints).
+
+        Returns
+        -------
+        ndarray, (N, 4, 4) or (4, 4)
+            Homogeneous transforms of the effector in the world frame.
+
+        Raises
+        ------
+        ShapeError, NonFiniteError, InvalidParameterError
+            ``q`` of the wrong shape or number of joints, non-finite or not
+            numeric.
+        """
+        arr, single = self._check_q(q)
+        out = np.empty((arr.shape[0], 4, 4))
+        out[:, 3, :3] = 0.0
+        out[:, 3, 3] = 1.0
+        for rows in self._blocks(arr.shape[0]):
+            for pose in self._walk(arr[rows]):
+                pass
+            self._apply_tool(pose)
+            out[rows, :3, :] = pose.transpose(2, 1, 0)
+        return out[0] if single else out
+
+    def joint_positions(self, q: ArrayLike) -> FloatArray:
+        """Origins of every frame, base to last link.
+
+        Parameters
+        ----------
+        q : (N, dof) or (dof,) array_like
+            Joint variables.
+
+        Returns
+        -------
+        ndarray, (N, dof + 1, 3) or (dof + 1, 3)
+            ``frames(q)[..., :3, 3]``. Frame origins depend on the
+            convention; the landmarks (:meth:`locate`) do not.
+
+        Raises
+        ------
+        ShapeError, NonFiniteError, InvalidParameterError
+            As :meth:`fk`.
+        """
+        arr, single = self._check_q(q)
+        out = np.empty((arr.shape[0], self.dof + 1, 3))
+        for rows in self._blocks(arr.shape[0]):
+            for k, pose in enumerate(self._walk(arr[rows])):
+                out[rows, k, :] = pose[3].T
+        return out[0] if single else out
+
+    def locate(self, q: ArrayLike, names: Sequence[str] | None = None) -> dict[str, FloatArray]:
+        """World positions of named landmarks.
+
+        Parameters
+        ----------
+        q : (N, dof) or (dof,) array_like
+            Joint variables.
+        names : sequence of str, optional
+            Landmarks to locate (all, in order, by default).
+
+        Returns
+        -------
+        dict of str to ndarray
+            Each value is ``(N, 3)`` (or ``(3,)`` for a 1-D ``q``).
+
+        Raises
+        ------
+        InvalidParameterError
+            An unknown landmark name.
+        ShapeError, NonFiniteError
+            As :meth:`fk`.
+        """
+        arr, single = self._check_q(q)
+        names = self._landmark_names(names)
+        out = {k: np.empty((arr.shape[0], 3)) for k in names}
+        for rows in self._blocks(arr.shape[0]):
+            for k, pos in self._locate_block(arr[rows], names).items():
+                out[k][rows] = pos.T
+        return {k: (v[0] if single else v) for k, v in out.items()}
+
+    def _landmark_names(self, names: Sequence[str] | None) -> list[str]:
+        if names is None:
+            return list(self._landmarks)
+        if isinstance(names, str):
+            names = [names]
+        unknown = [k for k in names if k not in self._landmarks]
+        if unknown:
+            raise InvalidParameterError(
+                f"unknown landmark(s) {unknown}; this robot has {list(self._landmarks)}"
+            )
+        return list(names)
+
+    def _locate_block(self, q: FloatArray, names: Sequence[str]) -> dict[str, FloatArray]:
+        """Landmark positions as fresh ``(3, n)`` arrays, for a validated block."""
+        by_frame: dict[int, list[str]] = {}
+        for k in names:
+            by_frame.setdefault(self._landmarks[k].frame, []).append(k)
+        out: dict[str, FloatArray] = {}
+        last = max(by_frame, default=-1)
+        if last < 0:
+            return out
+        for f, pose in enumerate(self._walk(q)):
+            x, y, z, p = pose
+            for k in by_frame.get(f, ()):
+                pos = p.copy()
+                for axis, c in zip((x, y, z), self._landmarks[k].point):
+                    if c:
+                        pos += axis * c
+                out[k] = pos
+            if f == last:
+                break
+        return {k: out[k] for k in names}
+
+    # ------------------------------------------------------ conventions
+
+    def _converted(
+        self,
+        rows: list[Link],
+        convention: str,
+        base: FloatArray,
+        tool: FloatArray,
+        frame_map: list[FloatArray],
+    ) -> DHRobot:
+        """A robot with another table, where old frame k = new frame k @ frame_map[k]."""
+        landmarks = {}
+        for key, mark in self._landmarks.items():
+            point = frame_map[mark.frame] @ np.array([*mark.point, 1.0])
+            landmarks[key] = Landmark(mark.frame, tuple(point[:3]))
+        return DHRobot(
+            rows,
+            convention=convention,
+            base=base,
+            tool=tool,
+            qlim=self._qlim,
+            name=self._name,
+            unit=self._unit,
+            landmarks=landmarks,
+            axes=self._axes,
+        )
+
+    def to_modified(self) -> DHRobot:
+        """The equivalent table in the modified (Craig) convention.
+
+        Returns
+        -------
+        DHRobot
+            Row ``i`` carries ``(a_{i-1}, alpha_{i-1}, d_i, theta_offset_i)``
+            (``a_0 = alpha_0 = 0``); the last ``Tx(a_n) Rx(alpha_n)`` moves into
+            the tool. The effector pose and every landmark position are the
+            same for every ``q``; the frames differ by fixed transforms
+            (standard frame i = modified frame i @ ``Tx(a_i) Rx(alpha_i)``).
+            A modified robot is returned unchanged.
+        """
+        if self._convention == "modified":
+            return self
+        links = self._links
+        rows = []
+        for i, link in enumerate(links):
+            prev_a = links[i - 1].a if i else 0.0
+            prev_alpha = links[i - 1].alpha if i else 0.0
+            rows.append(Link(prev_a, prev_alpha, link.d, link.theta_offset, link.joint, link.qlim))
+        fixed = [np.eye(4)] + [_tx(link.a) @ _rx(link.alpha) for link in links]
+        tool = fixed[-1] @ self._tool
+        return self._converted(rows, "modified", self._base, tool, fixed)
+
+    def to_standard(self) -> DHRobot:
+        """The equivalent table in the standard convention.
+
+        Returns
+        -------
+        DHRobot
+            Row ``i`` carries ``(a_i, alpha_i, d_i, theta_offset_i)`` where
+            ``a_i, alpha_i`` come from modified row ``i + 1`` (0 for the last
+            row); the first row's ``Rx(alpha_0) Tx(a_0)`` moves into the base.
+            Effector pose and landmarks are unchanged. A standard robot is
+            returned unchanged.
+        """
+        if self._convention == "standard":
+            return self
+        links = self._links
+        n = len(links)
+        rows = []
+        for i, link in enumerate(links):
+            nxt_a = links[i + 1].a if i + 1 < n else 0.0
+            nxt_alpha = links[i + 1].alpha if i + 1 < n else 0.0
+            rows.append(Link(nxt_a, nxt_alpha, link.d, link.theta_offset, link.joint, link.qlim))
+        shift0 = _rx(links[0].alpha) @ _tx(links[0].a)
+        base = self._base @ shift0
+        # old (modified) frame k = new (standard) frame k @ inv(Tx(a_k) Rx(alpha_k))
+        frame_map = [np.linalg.inv(shift0)] + [
+            np.linalg.inv(_tx(r.a) @ _rx(r.alpha)) for r in rows
+        ]
+        return self._converted(rows, "standard", base, self._tool, frame_map)
+
+    def with_convention(self, convention: str) -> DHRobot:
+        """This robot in ``convention`` (``"standard"`` or ``"modified"``).
+
+        Raises
+        ------
+        InvalidParameterError
+            An unknown convention.
+        """
+        if convention == "standard":
+            return self.to_standard()
+        if convention == "modified":
+            return self.to_modified()
+        raise InvalidParameterError(f"convention must be one of {CONVENTIONS}, got {convention!r}")
+
+
+class TwoLink(DHRobot):
+    """The planar revolute-revolute arm of thesis section 2.2 (Table 1).
+
+    Standard DH rows ``(a1, 0, 0)`` and ``(a2, 0, 0)``; both joints have the
+    full circle as limits. Landmarks: ``elbow`` (origin of frame 1) and
+    ``effector`` (origin of frame 2); datasets record their x and y.
+
+    Parameters
+    ----------
+    a1, a2 : float, default 2.0 and 1.5
+        Link lengths (the thesis's values, in cm).
+    convention : {"standard", "modified"}, default "standard"
+        Build the equivalent modified table instead (same landmarks and
+        effector pose).
+    unit : str, default "cm"
+        The length unit of ``a1`` and ``a2``.
+
+    Raises
+    ------
+    InvalidParameterError
+        A link length that is not a positive finite number.
+    """
+
+    def __init__(
+        self,
+        a1: float = 2.0,
+        a2: float = 1.5,
+        convention: str = "standard",
+        unit: str = "cm",
+    ) -> None:
+        a1 = _finite_float(a1, "a1")
+        a2 = _finite_float(a2, "a2")
+        if a1 <= 0 or a2 <= 0:
+            raise InvalidParameterError(f"link lengths must be positive, got a1={a1}, a2={a2}")
+        if convention not in CONVENTIONS:
+            raise InvalidParameterError(
+                f"convention must be one of {CONVENTIONS}, got {convention!r}"
+            )
+        self.a1, self.a2 = a1, a2
+        marks = {"elbow": Landmark(1), "effector": Landmark(2)}
+        if convention == "standard":
+            super().__init__(
+                [Link(a1, 0.0, 0.0), Link(a2, 0.0, 0.0)],
+                name="two-link",
+                unit=unit,
+                landmarks=marks,
+                axes="xy",
+            )
+        else:
+            # The modified table of the same arm: frame i sits at joint i, so
+            # the elbow is origin of frame 2 and the effector is a2 along x2.
+            super().__init__(
+                [Link(0.0, 0.0, 0.0), Link(a1, 0.0, 0.0)],
+                convention="modified",
+                tool=_tx(a2),
+                name="two-link",
+                unit=unit,
+                landmarks={"elbow": Landmark(2), "effector": Landmark(2, (a2, 0.0, 0.0))},
+                axes="xy",
+            )
+
+
+class Puma560(DHRobot):
+    """PUMA 560 presets: the thesis's table and the real robot.
+
+    Use the constructors :meth:`thesis` and :meth:`corke`; both accept
+    ``convention="modified"`` for the equivalent modified-DH table.
+    Landmarks: ``elbow`` (origin of standard frame 2), ``wrist`` (origin of
+    standard frame 4, where the wrist axes meet) and ``effector``.
+    """
+
+    @classmethod
+    def _preset(
+        cls,
+        rows: list[Link],
+        convention: str,
+        name: str,
+        unit: str,
+    ) -> DHRobot:
+        if convention not in CONVENTIONS:
+            raise InvalidParameterError(
+                f"convention must be one of {CONVENTIONS}, got {convention!r}"
+            )
+        robot = cls(
+            rows,
+            name=name,
+            unit=unit,
+            landmarks={"elbow": Landmark(2), "wrist": Landmark(4), "effector": Landmark(6)},
+        )
+        return robot if convention == "standard" else robot.to_modified()
+
+    @classmethod
+    def thesis(
+        cls,
+        convention: str = "standard",
+        a2: float = 2.0,
+        d1: float = 2.0,
+        d4: float = 1.5,
+    ) -> DHRobot:
+        """Thesis Table 3 read as a standard-DH table (thesis 2.3.1, 2.3.3).
+
+        Rows ``(alpha, a, d, theta offset)``: ``(90, 0, d1, 0)``,
+        ``(0, a2, 0, 0)``, ``(90, 0, 0, +90)``, ``(-90, 0, d4, 0)``,
+        ``(90, 0, 0, 0)``, ``(0, 0, 0, 0)`` (angles in degrees), with the
+        thesis's ``a2 = d1 = 2`` and ``d4 = 1.5`` cm. No joint limits (full
+        circle). The wrist and the effector coincide (``d6 = 0``).
+
+        Parameters
+        ----------
+        convention : {"standard", "modified"}, default "standard"
+            ``"modified"`` returns the equivalent modified-DH table.
+        a2, d1, d4 : float
+            The table's lengths (cm).
+
+        Returns
+        -------
+        DHRobot
+        """
+        h = math.pi / 2
+        rows = [
+            Link(0.0, h, _finite_float(d1, "d1")),
+            Link(_finite_float(a2, "a2"), 0.0, 0.0),
+            Link(0.0, h, 0.0, theta_offset=h),
+            Link(0.0, -h, _finite_float(d4, "d4")),
+            Link(0.0, h, 0.0),
+            Link(0.0, 0.0, 0.0),
+        ]
+        return cls._preset(rows, convention, "puma560-thesis", "cm")
+
+    @classmethod
+    def corke(cls, convention: str = "standard") -> DHRobot:
+        """The real PUMA 560, in metres, as in Peter Corke's Robotics Toolbox.
+
+        Standard-DH parameters and joint limits of
+        ``roboticstoolbox.models.DH.Puma560`` (Corke and Armstrong-Helouvry
+        1994; limits from Wang and Chen 1991 as revised in the toolbox):
+
+        =====  ===========  =======  ========  ===========
+        joint  d (m)        a (m)    alpha     qlim (deg)
+        =====  ===========  =======  ========  ===========
+        1      26.45 in     0        +90 deg   -160, 160
+        2      0            0.4318   0         -45, 225
+        3      0.15005      0.0203   -90 deg   -225, 45
+        4      0.4318       0        +90 deg   -110, 170
+        5      0            0        -90 deg   -100, 100
+        6      0            0        0         -266, 266
+        =====  ===========  =======  ========  ===========
+
+        No joint offsets; ``d1 = 26.45 in = 0.67183 m`` includes the pedestal
+        (mounting surface to shoulder axis). These are the values of the
+        released roboticstoolbox-python 1.5.0; the toolbox's development tree
+        has at times carried other joint limits.
+
+        Parameters
+        ----------
+        convention : {"standard", "modified"}, default "standard"
+            ``"modified"`` returns the equivalent modified-DH table.
+
+        Returns
+        -------
+        DHRobot
+        """
+        deg = math.pi / 180
+        h = math.pi / 2
+        rows = [
+            Link(0.0, h, 26.45 * 0.0254, qlim=(-160 * deg, 160 * deg)),
+            Link(0.4318, 0.0, 0.0, qlim=(-45 * deg, 225 * deg)),
+            Link(0.0203, -h, 0.15005, qlim=(-225 * deg, 45 * deg)),
+            Link(0.0, h, 0.4318, qlim=(-110 * deg, 170 * deg)),
+            Link(0.0, -h, 0.0, qlim=(-100 * deg, 100 * deg)),
+            Link(0.0, 0.0, 0.0, qlim=(-266 * deg, 266 * deg)),
+        ]
+        return cls._preset(rows, convention, "puma560-corke", "m")
