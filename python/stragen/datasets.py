@@ -347,7 +347,7 @@ class Dataset:
         """
         path = os.fspath(path)
         if not os.path.exists(path):
-            raise FileNotFoundError(f"no such file: {path!r}")
+            raise FileNotFoundError(errno.ENOENT, "no such file", path)
         try:
             loaded = np.load(path, allow_pickle=False)
         except (ValueError, OSError, EOFError, zipfile.BadZipFile) as err:
@@ -549,6 +549,21 @@ def two_link(seed: int = 0, degrees: bool = False, robot: DHRobot | None = None)
     return Dataset(data, columns, groups, units, meta)
 
 
+def _puma_candidates(seed: int, dof: int) -> FloatArray:
+    """The PUMA dataset's candidate configurations in generation order, degrees."""
+    rng = np.random.default_rng(seed)
+    theta1 = np.arange(0.0, 321.0, 3.0)
+    theta2 = np.arange(0.0, 251.0, 3.0)
+    pair1 = np.repeat(theta1, theta2.size)
+    pair2 = np.tile(theta2, theta1.size)
+    series, theta3 = _growing(rng, pair1.size, 90.0, 270.0, block=16)
+    q_deg = np.zeros((series.size, dof))
+    q_deg[:, 0] = pair1[series]
+    q_deg[:, 1] = pair2[series]
+    q_deg[:, 2] = theta3
+    return q_deg
+
+
 def puma560(
     seed: int = 0,
     robot: DHRobot | None = None,
@@ -609,19 +624,10 @@ def puma560(
             "puma560 needs a robot whose first three joints are revolute and that has an "
             f"'effector' landmark, got {robot!r}"
         )
-    rng = np.random.default_rng(seed)
-    theta1 = np.arange(0.0, 321.0, 3.0)
-    theta2 = np.arange(0.0, 251.0, 3.0)
-    pair1 = np.repeat(theta1, theta2.size)
-    pair2 = np.tile(theta2, theta1.size)
-    series, theta3 = _growing(rng, pair1.size, 90.0, 270.0, block=16)
-    q_deg = np.zeros((series.size, robot.dof))
-    q_deg[:, 0] = pair1[series]
-    q_deg[:, 1] = pair2[series]
-    q_deg[:, 2] = theta3
+    q_deg = _puma_candidates(seed, robot.dof)
     q = np.deg2rad(q_deg)
     effector = robot.locate(q, ["effector"])["effector"]
-    keep = _core.min_dist_filter(np.ascontiguousarray(effector), min_dist)
+    keep = _core.min_dist_filter(effector, min_dist)
     columns, groups, units = _layout(robot, degrees)
     data = np.empty((keep.size, len(columns)))
     _fill(robot, q[keep], data, degrees)
@@ -639,7 +645,7 @@ def puma560(
             "theta3_step_deg": 90,
             "theta3_max_deg": 270,
             "min_dist": min_dist,
-            "candidates": int(series.size),
+            "candidates": int(q_deg.shape[0]),
         },
         "rows": int(data.shape[0]),
         **_robot_meta(robot),
