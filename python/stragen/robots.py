@@ -20,6 +20,9 @@ the joints, never over configurations, and each step updates the columns of
 the accumulated transform with explicit element formulas on ``(3, N)``
 arrays (no 4x4 matrix products).
 
+Joint limits (:attr:`DHRobot.qlim`) default to the full circle ``[-pi, pi)``
+for a revolute joint and to none for a prismatic one.
+
 Each robot also names a few **landmarks**: points fixed in one of its frames
 whose positions make the columns of the datasets (``elbow``, ``wrist``,
 ``effector``, see :mod:`stragen.datasets`). Converting a table between
@@ -396,7 +399,14 @@ class DHRobot:
         for key, value in (landmarks or {}).items():
             if not isinstance(key, str) or not key:
                 raise InvalidParameterError(f"landmark names must be non-empty strings, got {key!r}")
-            mark = value if isinstance(value, Landmark) else Landmark(*value)
+            if isinstance(value, Landmark):
+                mark = value
+            elif isinstance(value, (tuple, list)) and len(value) in (1, 2):
+                mark = Landmark(*value)
+            else:
+                raise InvalidParameterError(
+                    f"landmark {key!r} must be a Landmark or (frame, point), got {value!r}"
+                )
             if not 0 <= mark.frame <= self.dof:
                 raise InvalidParameterError(
                     f"landmark {key!r} is in frame {mark.frame}; frames are 0..{self.dof}"
