@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from stragen.exceptions import InvalidParameterError, NonFiniteError, ShapeError
 from stragen.robots import DHRobot, Landmark, Link, Puma560, TwoLink
@@ -395,3 +397,26 @@ def test_bad_link_fields():
         TwoLink(convention="craig")
     with pytest.raises(InvalidParameterError, match="convention"):
         Puma560.thesis(convention="dh")
+
+
+# --- property: any table, both conventions ------------------------------------
+
+finite = st.floats(-2.0, 2.0, allow_nan=False)
+link_rows = st.lists(
+    st.tuples(finite, st.floats(-math.pi, math.pi), finite, finite, st.sampled_from(["revolute", "prismatic"])),
+    min_size=1,
+    max_size=7,
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(rows=link_rows, convention=st.sampled_from(["standard", "modified"]), seed=st.integers(0, 2**32 - 1))
+def test_any_table_matches_the_reference_and_its_conversion(rows, convention, seed):
+    robot = DHRobot([Link(a, al, d, off, joint) for a, al, d, off, joint in rows], convention=convention)
+    q = np.random.default_rng(seed).uniform(-3, 3, size=(7, robot.dof))
+    frames = robot.frames(q)
+    for k in range(len(q)):
+        np.testing.assert_allclose(frames[k], reference_frames(robot, q[k]), atol=1e-9)
+    other = robot.with_convention("modified" if convention == "standard" else "standard")
+    np.testing.assert_allclose(other.fk(q), robot.fk(q), atol=1e-9)
+    np.testing.assert_allclose(other.locate(q)["effector"], robot.locate(q)["effector"], atol=1e-9)

@@ -295,7 +295,8 @@ class DHRobot:
     tool : (4, 4) array_like, optional
         Pose of the effector in the last link frame (identity by default).
     qlim : (dof, 2) array_like, optional
-        Joint limits; overrides the links' own ``qlim``.
+        Joint limits ``(low, high)`` per joint, overriding the links' own
+        ``qlim``; ``-inf``/``inf`` mean unbounded.
     name : str, default "robot"
         A name, recorded in datasets' metadata.
     unit : str, default "m"
@@ -382,8 +383,8 @@ class DHRobot:
                 raise InvalidParameterError("qlim must be a numeric (dof, 2) array") from None
             if out.shape != (dof, 2):
                 raise ShapeError(f"qlim must have shape ({dof}, 2), got {out.shape}")
-            if not np.all(np.isfinite(out)):
-                raise NonFiniteError("qlim holds NaN or infinite values")
+            if np.any(np.isnan(out)):
+                raise NonFiniteError("qlim holds NaN")
             bad = np.flatnonzero(out[:, 0] >= out[:, 1])
             if bad.size:
                 raise InvalidParameterError(
