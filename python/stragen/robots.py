@@ -908,8 +908,8 @@ class Puma560(DHRobot):
     """PUMA 560 presets: the thesis's table and the real robot.
 
     Use the constructors :meth:`thesis` and :meth:`corke`; both accept
-    ``convention="modified"`` for the equivalent modified-DH table.
-    Landmarks: ``elbow`` (origin of standard frame 2), ``wrist`` (origin of
+    ``convention="modified"`` for the equivalent modified-DH table (returned
+    as a plain :class:`DHRobot`). Landmarks: ``elbow`` (origin of standard frame 2), ``wrist`` (origin of
     standard frame 4, where the wrist axes meet) and ``effector``.
     """
 
