@@ -3,9 +3,20 @@
 
 from __future__ import annotations
 
-from stragen import exceptions, models
-from stragen.models import Stragen, load
+from stragen import datasets, exceptions, models, robots
 from stragen._core import __version__
+from stragen.datasets import Dataset
 from stragen.exceptions import StragenError
+from stragen.models import Stragen, load
 
-__all__ = ["__version__", "exceptions", "models", "Stragen", "StragenError", "load"]
+__all__ = [
+    "__version__",
+    "datasets",
+    "exceptions",
+    "models",
+    "robots",
+    "Dataset",
+    "Stragen",
+    "StragenError",
+    "load",
+]
