@@ -206,3 +206,22 @@ def test_load_rejects_bad_files(cloud, tmp_path):
     binary.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe")
     with pytest.raises(ValueError, match="not a stragen model"):
         stragen.load(binary)
+
+
+def test_thesis_table7_band():
+    """40000 iterations on two_link(seed=0) against thesis Table 7 (STRAGEN
+    on-line: 418 nodes, 879 connections, validation error 0.10389).
+
+    The default P was calibrated so that the node count matches the table
+    (README, "Calibrating P"); the bands allow for the dataset being another
+    random draw than the thesis's (2731 rows here, 2736 printed), for the
+    spread over seeds (about 1.5% in nodes) and for the thesis's own text
+    disagreeing with its table (412 vs 418 nodes): nodes and edges within 10%,
+    validation error within 20%.
+    """
+    ds = stragen.datasets.two_link(seed=0)
+    net = stragen.Stragen(seed=0).fit(ds, 40_000)
+    err = net.validation_error(ds, 40_000)
+    assert 376 <= net.n_nodes <= 460, net.n_nodes
+    assert 791 <= net.n_edges <= 967, net.n_edges
+    assert 0.0831 <= err <= 0.1247, err

@@ -24,7 +24,7 @@ pub struct StragenParams {
     pub activity: Vec<String>,
     /// P: a node is inserted when the winner is farther than `p * sqrt(D_k)`
     /// from the sample in some subgroup k (normalised units; DESIGN.md item 3).
-    /// Default 0.022, calibrated on thesis Table 7 (see the README).
+    /// Default 0.0227, calibrated on thesis Table 7 (see the README).
     pub p: f64,
     /// Q: Motor-Babbling candidates a draw. Default 100 (thesis 7.1).
     pub q: usize,
@@ -61,7 +61,7 @@ impl Default for StragenParams {
         StragenParams {
             neighborhood: "effector".into(),
             activity: vec!["effector".into()],
-            p: 0.022,
+            p: 0.0227,
             q: 100,
             eps_b: 0.2,
             alpha_f: 0.1,
