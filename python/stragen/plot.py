@@ -1,4 +1,4 @@
-"""Matplotlib figures of stragen's datasets.
+"""Matplotlib figures of stragen's datasets, trained maps and histories.
 
 Figures are built with :class:`matplotlib.figure.Figure` directly, not through
 ``pyplot``: nothing here selects a GUI backend or touches pyplot's global
@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 from stragen.datasets import Dataset
 from stragen.exceptions import LayoutError, UnknownGroupError
 
-__all__ = ["scatter", "dataset_figure"]
+__all__ = ["scatter", "dataset_figure", "network", "history", "thesis_figures"]
 
 
 def _figure_and_axes(ax: Axes | None, three_d: bool) -> tuple[Figure, Axes]:
@@ -123,3 +123,102 @@ def dataset_figure(ds: Dataset, ax: Axes | None = None) -> Figure:
     matplotlib.figure.Figure
     """
     return scatter(ds, "effector", ax=ax)
+
+
+def network(
+    net: Any,
+    group: str = "effector",
+    ax: Axes | None = None,
+    *,
+    data: Dataset | None = None,
+    title: str | None = None,
+    edges: bool = True,
+) -> Figure:
+    """Draw a trained map on one group: nodes and edges, 2-D or 3-D.
+
+    With the defaults this draws thesis Figure 26 (two-link maps) or 27
+    (PUMA 560 maps). ``data`` adds the training cloud faintly behind.
+    """
+    cols = net.groups.get(group)
+    if cols is None:
+        raise UnknownGroupError(f"unknown group {group!r}; the map has {sorted(net.groups)}")
+    if len(cols) not in (2, 3):
+        raise LayoutError(f"group {group!r} has {len(cols)} columns; a plot needs 2 or 3")
+    three_d = len(cols) == 3
+    fig, ax = _figure_and_axes(ax, three_d)
+    pts = net.nodes[:, cols]
+    if data is not None:
+        cloud = data.data[:, cols]
+        ax.scatter(*cloud.T, s=1, color="0.8", zorder=0)
+    if edges and net.n_edges:
+        seg = pts[net.edges]
+        if three_d:
+            from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
+            ax.add_collection3d(Line3DCollection(seg, colors="tab:blue", linewidths=0.4, alpha=0.6))
+        else:
+            from matplotlib.collections import LineCollection
+
+            ax.add_collection(LineCollection(seg, colors="tab:blue", linewidths=0.5, alpha=0.7))
+    ax.scatter(*pts.T, s=4, color="tab:red", zorder=3)
+    ax.set_title(title or f"{type(net).__name__}: {net.n_nodes} nodes, {net.n_edges} edges")
+    if not three_d:
+        ax.set_aspect("equal")
+        ax.autoscale_view()
+    return fig
+
+
+def history(
+    nets: dict[str, Any],
+    key: str = "validation_error",
+    ax: Axes | None = None,
+    *,
+    title: str | None = None,
+) -> Figure:
+    """Plot one history series of several models against iterations.
+
+    ``key`` is ``"validation_error"`` (thesis Figure 34), ``"edges"`` (Figure 35)
+    or ``"nodes"`` (Figure 36).
+    """
+    if key not in ("validation_error", "edges", "nodes"):
+        raise ValueError(f"key must be 'validation_error', 'edges' or 'nodes', got {key!r}")
+    fig, ax = _figure_and_axes(ax, False)
+    for name, net in nets.items():
+        h = net.history
+        ax.plot(h["iteration"], h[key], label=name)
+    ax.set_xlabel("iterations")
+    ax.set_ylabel({"validation_error": "validation error", "edges": "connections", "nodes": "nodes"}[key])
+    ax.legend()
+    ax.set_title(title or {"validation_error": "Validation error", "edges": "Connections", "nodes": "Nodes"}[key])
+    return fig
+
+
+def thesis_figures(runs: list[Any], out: Any) -> list[str]:
+    """Write the thesis's Figures 26, 27 and 34-36 for the given runs into
+    folder ``out``; return the file paths."""
+    from pathlib import Path
+
+    out = Path(out)
+    written: list[str] = []
+    for robot, figno in (("two-link", 26), ("puma560", 27)):
+        rs = [r for r in runs if r.robot == robot and r.model != "STRAGEN off-line"]
+        if not rs:
+            continue
+        three_d = robot == "puma560"
+        fig = Figure(figsize=(5.0 * len(rs), 4.8), layout="constrained")
+        if three_d:
+            import mpl_toolkits.mplot3d  # noqa: F401
+        for k, r in enumerate(rs):
+            ax = fig.add_subplot(1, len(rs), k + 1, **({"projection": "3d"} if three_d else {}))
+            network(r.net, "effector", ax, title=f"{r.model}: {r.nodes} nodes, {r.edges} edges")
+        path = out / f"figure{figno}_{robot}_maps.png"
+        fig.savefig(path, dpi=110)
+        written.append(str(path))
+    two = {r.model: r.net for r in runs if r.robot == "two-link" and r.model != "STRAGEN off-line"}
+    for figno, key in ((34, "validation_error"), (35, "edges"), (36, "nodes")):
+        if two:
+            fig = history(two, key)
+            path = out / f"figure{figno}_{key}.png"
+            fig.savefig(path, dpi=110)
+            written.append(str(path))
+    return written
