@@ -1,5 +1,7 @@
 //! The learners: one trait shared by GNG, GWR and STRAGEN, one file a model.
 
+pub mod gng;
+pub mod gwr;
 pub mod stragen;
 
 use crate::error::check_finite;
@@ -108,6 +110,10 @@ pub trait Learner {
 pub enum Model {
     /// STRAGEN (thesis chapter 6).
     Stragen(stragen::Stragen),
+    /// Growing Neural Gas (thesis chapter 4).
+    Gng(gng::GngModel),
+    /// Grow When Required (thesis chapter 5).
+    Gwr(gwr::GwrModel),
 }
 
 impl Model {
@@ -115,6 +121,8 @@ impl Model {
     pub fn kind(&self) -> &'static str {
         match self {
             Model::Stragen(_) => "stragen",
+            Model::Gng(_) => "gng",
+            Model::Gwr(_) => "gwr",
         }
     }
 
@@ -122,6 +130,8 @@ impl Model {
     pub fn learner(&self) -> &dyn Learner {
         match self {
             Model::Stragen(m) => m,
+            Model::Gng(m) => m,
+            Model::Gwr(m) => m,
         }
     }
 
@@ -129,14 +139,29 @@ impl Model {
     pub fn learner_mut(&mut self) -> &mut dyn Learner {
         match self {
             Model::Stragen(m) => m,
+            Model::Gng(m) => m,
+            Model::Gwr(m) => m,
         }
     }
 
     /// The group the model's validation error is measured on by default:
-    /// STRAGEN's neighbourhood group.
+    /// STRAGEN's neighbourhood group; for GNG and GWR their validation group,
+    /// else `"effector"` when the trained layout has it, else their features
+    /// (several joined by `+`).
     pub fn default_validation_group(&self) -> String {
         match self {
             Model::Stragen(m) => m.params().neighborhood.clone(),
+            Model::Gng(m) => m.validation_group(),
+            Model::Gwr(m) => m.validation_group(),
+        }
+    }
+
+    /// Columns of [`Model::default_validation_group`] in `layout`.
+    pub fn default_validation_cols(&self, layout: &Layout) -> Result<Vec<usize>> {
+        match self {
+            Model::Stragen(m) => layout.cols(&m.params().neighborhood),
+            Model::Gng(m) => m.validation_cols(layout),
+            Model::Gwr(m) => m.validation_cols(layout),
         }
     }
 
@@ -144,6 +169,7 @@ impl Model {
     pub fn default_q(&self) -> usize {
         match self {
             Model::Stragen(m) => m.params().q,
+            Model::Gng(_) | Model::Gwr(_) => gng::VALIDATION_Q,
         }
     }
 
@@ -151,6 +177,7 @@ impl Model {
     pub fn prune_report(&self) -> Option<crate::prune::PruneReport> {
         match self {
             Model::Stragen(m) => m.state().and_then(|s| s.prune),
+            Model::Gng(_) | Model::Gwr(_) => None,
         }
     }
 
@@ -158,6 +185,8 @@ impl Model {
     pub fn seed(&self) -> u64 {
         match self {
             Model::Stragen(m) => m.params().seed,
+            Model::Gng(m) => m.params().seed,
+            Model::Gwr(m) => m.params().seed,
         }
     }
 
@@ -182,8 +211,10 @@ impl Model {
                 expected: format!("{} columns, as the training data", layout.dim()),
             });
         }
-        let group = group.map_or_else(|| self.default_validation_group(), str::to_string);
-        let cols = layout.cols(&group)?;
+        let cols = match group {
+            Some(g) => layout.cols(g)?,
+            None => self.default_validation_cols(layout)?,
+        };
         crate::metrics::validation_error(
             &learner.nodes_raw(),
             data.raw(),

@@ -1,0 +1,1048 @@
+//! Growing Neural Gas (Fritzke 1995; thesis section 4.1, DESIGN.md item 5).
+//!
+//! **Columns.** The network stores the full `D`-column state vector of every
+//! node. GNG learns on the *feature* columns (the union of
+//! [`GngParams::features`], every column when empty): the nearest-two search
+//! (the network's eta columns) and the accumulated error use only those
+//! columns, while adaptation and interpolation act on the whole weight vector,
+//! as STRAGEN does, so nodes carry the other columns (joint angles, ...) along
+//! for pattern completion.
+//!
+//! **Error decay.** Step 10 multiplies every error by `beta` after every
+//! signal. That is done lazily: a cycle counter counts the decays applied so
+//! far and each node's `stamp` says up to which cycle its stored error is
+//! current; a node's error is brought up to date (one multiplication by a
+//! precomputed power of `beta`) when it wins and, for every node, every `lam`
+//! signals, when the node of largest error is sought. No step costs O(N)
+//! except the insertion step, which scans the nodes anyway. The naive twin
+//! ([`GngModel::fit_naive_decay`]) multiplies every error every step; the two
+//! round differently (one product `E * beta^k` against `k` products), by a few
+//! ulps a step, so their errors agree to a relative 1e-12 or so. Only the
+//! choice of `q` and `f` depends on the errors; it could differ only if two
+//! errors tied to within that rounding, and the tests check that the two
+//! twins build the same network.
+
+use super::{run_chunked, Data, Learner, Progress, State};
+use crate::graph::Network;
+use crate::layout::Layout;
+use crate::metrics::{babbling_rows, mean_nearest_distance, History};
+use crate::normalize::MinMax;
+use crate::sampling::{below, rng, RandomOrder, Rng};
+use crate::{Result, StragenError};
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+
+/// Motor-Babbling candidates used to draw validation samples for GNG and GWR
+/// (thesis 7.1: Q = 100).
+pub const VALIDATION_Q: usize = 100;
+
+/// Seed offset of the history's validation stream, so recording never
+/// changes training.
+pub(crate) const HISTORY_STREAM: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// GNG's parameters. Build with `GngParams { lam: 100, ..Default::default() }`
+/// and let [`GngModel::new`] validate them.
+///
+/// The defaults are the thesis's (section 7.1), which are Fritzke's (1995)
+/// except `beta`, which the thesis applies as a factor (DESIGN.md item 5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GngParams {
+    /// Groups learned on (nearest-two search and error); their columns are
+    /// joined in order. Empty (the default): the whole vector, `"all"`.
+    pub features: Vec<String>,
+    /// Learning rate of the winner, eps_b. Default 0.1 (thesis 7.1).
+    pub eps_b: f64,
+    /// Learning rate of the winner's neighbours, eps_n. Default 0.007
+    /// (thesis 7.1).
+    pub eps_n: f64,
+    /// a_max: edges older than this are removed. Default 50 (thesis 7.1).
+    pub max_age: usize,
+    /// lambda: a node is inserted every `lam` signals. Default 200 (thesis 7.1).
+    pub lam: usize,
+    /// alpha: factor applied to the errors of q and f when a node is inserted
+    /// between them. Default 0.5 (thesis 7.1).
+    pub alpha: f64,
+    /// beta: factor applied to every error after every signal. Default 0.995
+    /// (thesis 7.1; DESIGN.md item 5).
+    pub beta: f64,
+    /// Cap on the number of nodes; once reached no node is inserted and the
+    /// history records when. `None` (the default): no cap.
+    pub max_nodes: Option<usize>,
+    /// Learn in min-max normalised units instead of raw units. Default
+    /// `false` (the thesis learns in raw units; DESIGN.md "Data model").
+    pub normalize: bool,
+    /// Group the history's validation error is measured on. `None` (the
+    /// default): `"effector"` when the data has that group, else the features.
+    pub validation_group: Option<String>,
+    /// Iterations between history records; 0 disables the history. Default 500.
+    pub history_every: usize,
+    /// Motor-Babbling samples of the validation error in each history record.
+    /// Default 1000.
+    pub history_samples: usize,
+    /// Seed of the random generator. Default 0.
+    pub seed: u64,
+}
+
+impl Default for GngParams {
+    fn default() -> Self {
+        GngParams {
+            features: Vec::new(),
+            eps_b: 0.1,
+            eps_n: 0.007,
+            max_age: 50,
+            lam: 200,
+            alpha: 0.5,
+            beta: 0.995,
+            max_nodes: None,
+            normalize: false,
+            validation_group: None,
+            history_every: 500,
+            history_samples: 1000,
+            seed: 0,
+        }
+    }
+}
+
+impl GngParams {
+    /// Checks every parameter's range.
+    pub fn validate(&self) -> Result<()> {
+        check_groups(&self.features, self.validation_group.as_deref())?;
+        if !(self.eps_b > 0.0 && self.eps_b <= 1.0) {
+            return Err(StragenError::param("eps_b", self.eps_b, "in (0, 1]"));
+        }
+        if !(self.eps_n >= 0.0 && self.eps_n <= 1.0) {
+            return Err(StragenError::param("eps_n", self.eps_n, "in [0, 1]"));
+        }
+        if self.max_age < 1 {
+            return Err(StragenError::param("max_age", self.max_age, "at least 1"));
+        }
+        if self.lam < 1 {
+            return Err(StragenError::param("lam", self.lam, "at least 1"));
+        }
+        if !(self.alpha > 0.0 && self.alpha <= 1.0) {
+            return Err(StragenError::param("alpha", self.alpha, "in (0, 1]"));
+        }
+        if !(self.beta > 0.0 && self.beta <= 1.0) {
+            return Err(StragenError::param("beta", self.beta, "in (0, 1]"));
+        }
+        check_common(self.max_nodes, self.history_every, self.history_samples)
+    }
+}
+
+/// Feature and validation group names must be non-empty.
+pub(crate) fn check_groups(features: &[String], validation_group: Option<&str>) -> Result<()> {
+    if let Some(i) = features.iter().position(String::is_empty) {
+        return Err(StragenError::param(
+            "features",
+            format!("{features:?} (entry {i} is empty)"),
+            "a list of group names",
+        ));
+    }
+    if validation_group == Some("") {
+        return Err(StragenError::param(
+            "validation_group",
+            "\"\"",
+            "a group name or None",
+        ));
+    }
+    Ok(())
+}
+
+/// The node cap and the history settings.
+pub(crate) fn check_common(
+    max_nodes: Option<usize>,
+    history_every: usize,
+    history_samples: usize,
+) -> Result<()> {
+    if let Some(m) = max_nodes {
+        if m < 2 {
+            return Err(StragenError::param("max_nodes", m, "at least 2"));
+        }
+    }
+    if history_every > 0 && history_samples == 0 {
+        return Err(StragenError::param("history_samples", 0, "at least 1"));
+    }
+    Ok(())
+}
+
+/// Columns learned on: the union of `features`, every column when empty.
+pub(crate) fn feature_cols(layout: &Layout, features: &[String]) -> Result<Vec<usize>> {
+    if features.is_empty() {
+        Ok((0..layout.dim()).collect())
+    } else {
+        layout.union(features)
+    }
+}
+
+fn has_effector(layout: &Layout) -> bool {
+    layout.groups().iter().any(|g| g.name == "effector")
+}
+
+/// Columns of the validation error: `group`, else `"effector"` when the
+/// layout has it, else the feature columns.
+pub(crate) fn validation_cols(
+    layout: &Layout,
+    group: Option<&str>,
+    features: &[String],
+) -> Result<Vec<usize>> {
+    match group {
+        Some(g) => layout.cols(g),
+        None if has_effector(layout) => layout.cols("effector"),
+        None => feature_cols(layout, features),
+    }
+}
+
+/// The name of the default validation group (see [`validation_cols`]): the
+/// given group, `"effector"` (also before training), or the features joined
+/// by `+` (`"all"` when they are empty).
+pub(crate) fn validation_label(
+    layout: Option<&Layout>,
+    group: Option<&str>,
+    features: &[String],
+) -> String {
+    match group {
+        Some(g) => g.to_string(),
+        None if layout.is_none_or(has_effector) => "effector".into(),
+        None if features.is_empty() => "all".into(),
+        None => features.join("+"),
+    }
+}
+
+/// Where a GNG or GWR learns: data in learning units, columns, the scale back
+/// to raw units and the history's validation rows.
+pub(crate) struct Setup<'a> {
+    pub layout: Layout,
+    pub dim: usize,
+    pub features: Vec<usize>,
+    pub val_cols: Vec<usize>,
+    pub scale: MinMax,
+    pub learn: Cow<'a, [f64]>,
+    pub history_rows: Vec<usize>,
+}
+
+impl<'a> Setup<'a> {
+    /// Resolves the columns (errors on an unknown group before any work) and
+    /// prepares the learning data.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        data: &'a Data,
+        features: &[String],
+        validation_group: Option<&str>,
+        normalize: bool,
+        history_every: usize,
+        history_samples: usize,
+        seed: u64,
+    ) -> Result<Setup<'a>> {
+        let layout = data.layout().clone();
+        let dim = layout.dim();
+        let features_cols = feature_cols(&layout, features)?;
+        let val_cols = validation_cols(&layout, validation_group, features)?;
+        let (scale, learn) = if normalize {
+            let scale = MinMax::fit(data.raw(), dim);
+            let learn = Cow::Owned(scale.forward(data.raw()));
+            (scale, learn)
+        } else {
+            (MinMax::identity(dim), Cow::Borrowed(data.raw()))
+        };
+        let history_rows = if history_every > 0 {
+            babbling_rows(
+                data.raw(),
+                dim,
+                &val_cols,
+                history_samples,
+                VALIDATION_Q,
+                seed ^ HISTORY_STREAM,
+            )
+        } else {
+            Vec::new()
+        };
+        Ok(Setup {
+            layout,
+            dim,
+            features: features_cols,
+            val_cols,
+            scale,
+            learn,
+            history_rows,
+        })
+    }
+
+    /// Row `row` of the learning data.
+    #[inline]
+    pub fn row(&self, row: usize) -> &[f64] {
+        &self.learn[row * self.dim..(row + 1) * self.dim]
+    }
+
+    /// Two random distinct data rows (thesis 4.1 and 5.1 step 1).
+    pub fn two_rows(&self, r: &mut Rng) -> [usize; 2] {
+        let n = self.learn.len() / self.dim;
+        let first = below(r, n);
+        let second = (first + 1 + below(r, n - 1)) % n;
+        [first, second]
+    }
+
+    /// Validation error of `net` in raw units of the validation columns.
+    pub fn history_error(&self, net: &Network, data: &Data, normalized: bool) -> f64 {
+        let nodes: Cow<[f64]> = if normalized {
+            Cow::Owned(self.scale.inverse(net.all_weights()))
+        } else {
+            Cow::Borrowed(net.all_weights())
+        };
+        mean_nearest_distance(
+            &nodes,
+            data.raw(),
+            self.dim,
+            &self.val_cols,
+            &self.history_rows,
+        )
+    }
+}
+
+/// Scratch space of the edge-ageing step, reused every signal.
+#[derive(Debug, Default)]
+pub(crate) struct AgeScratch {
+    adj: Vec<(u32, u32)>,
+    cut: Vec<usize>,
+}
+
+impl AgeScratch {
+    /// Thesis 4.1 steps 7-8 (and 5.1 step 7 with Marsland's deletion step):
+    /// ages every edge of `s1` by one, removes those older than `max_age`,
+    /// then the nodes this left without an edge. Only `s1`'s edges age, so
+    /// only they can exceed `max_age`.
+    pub fn age_and_prune(&mut self, net: &mut Network, s1: usize, max_age: usize) {
+        self.adj.clear();
+        self.adj.extend_from_slice(net.adjacency(s1));
+        self.cut.clear();
+        for &(n, e) in &self.adj {
+            let age = net.age_mut(e as usize);
+            *age = age.saturating_add(1);
+            if *age as usize > max_age {
+                self.cut.push(n as usize);
+            }
+        }
+        if self.cut.is_empty() {
+            return;
+        }
+        for &n in &self.cut {
+            net.disconnect(s1, n);
+        }
+        if net.degree(s1) == 0 {
+            self.cut.push(s1);
+        }
+        self.cut.retain(|&n| net.degree(n) == 0);
+        // Highest id first, so swap-remove never moves a node still to go.
+        self.cut.sort_unstable_by(|a, b| b.cmp(a));
+        self.cut.dedup();
+        for &n in &self.cut {
+            net.remove_node(n);
+        }
+    }
+}
+
+/// How the global error decay is applied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum DecayMode {
+    /// Cycle counter and per-node stamps (the fast path).
+    Lazy,
+    /// Every error multiplied every step (the naive twin).
+    Naive,
+}
+
+/// The error decay of step 10, lazy or naive.
+#[derive(Debug)]
+struct Decay {
+    mode: DecayMode,
+    beta: f64,
+    /// Decays applied so far (lazy mode): a node's true error is
+    /// `error * beta^(cycle - stamp)`.
+    cycle: u64,
+    /// `pow[k] = beta^k`, for every gap that can occur.
+    pow: Vec<f64>,
+}
+
+impl Decay {
+    fn new(mode: DecayMode, beta: f64, max_gap: usize) -> Decay {
+        let mut pow = Vec::new();
+        if mode == DecayMode::Lazy {
+            pow.reserve(max_gap + 1);
+            let mut p = 1.0;
+            for _ in 0..=max_gap {
+                pow.push(p);
+                p *= beta;
+            }
+        }
+        Decay {
+            mode,
+            beta,
+            cycle: 0,
+            pow,
+        }
+    }
+
+    /// Brings node `i`'s stored error up to date.
+    #[inline]
+    fn touch(&self, net: &mut Network, i: usize) {
+        if self.mode == DecayMode::Lazy {
+            let gap = self.cycle - net.stamp[i];
+            if gap > 0 {
+                let f = match self.pow.get(gap as usize) {
+                    Some(&f) => f,
+                    None => self.beta.powf(gap as f64),
+                };
+                net.error[i] *= f;
+                net.stamp[i] = self.cycle;
+            }
+        }
+    }
+
+    /// Brings every node's error up to date.
+    fn sync_all(&self, net: &mut Network) {
+        for i in 0..net.n_nodes() {
+            self.touch(net, i);
+        }
+    }
+
+    /// Marks node `i`'s error as current (a node just given its error).
+    #[inline]
+    fn adopt(&self, net: &mut Network, i: usize) {
+        net.stamp[i] = self.cycle;
+    }
+
+    /// Step 10: every error times beta.
+    #[inline]
+    fn end_step(&mut self, net: &mut Network) {
+        match self.mode {
+            DecayMode::Lazy => self.cycle += 1,
+            DecayMode::Naive => {
+                for e in net.error.iter_mut() {
+                    *e *= self.beta;
+                }
+            }
+        }
+    }
+}
+
+/// The Growing Neural Gas model.
+#[derive(Debug, Clone)]
+pub struct GngModel {
+    params: GngParams,
+    state: Option<State>,
+    empty_history: History,
+}
+
+impl GngModel {
+    /// A model with validated parameters.
+    pub fn new(params: GngParams) -> Result<GngModel> {
+        params.validate()?;
+        Ok(GngModel {
+            params,
+            state: None,
+            empty_history: History::default(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &GngParams {
+        &self.params
+    }
+
+    /// The trained state, if any.
+    pub fn state(&self) -> Option<&State> {
+        self.state.as_ref()
+    }
+
+    /// Restores a trained state (used when loading a saved model).
+    pub fn set_state(&mut self, state: State) {
+        self.state = Some(state);
+    }
+
+    /// Trains with the naive error decay (every error multiplied every
+    /// step): the twin the tests compare the lazy decay against.
+    pub fn fit_naive_decay(&mut self, data: &Data, t_max: usize) -> Result<()> {
+        let state = train(&self.params, data, t_max, DecayMode::Naive, &mut |_, _| {
+            true
+        })?;
+        self.state = Some(state);
+        Ok(())
+    }
+
+    /// Name of the group the validation error uses by default: the
+    /// parameter, else `"effector"` when the training data has it (or before
+    /// training), else the features.
+    pub fn validation_group(&self) -> String {
+        validation_label(
+            self.layout(),
+            self.params.validation_group.as_deref(),
+            &self.params.features,
+        )
+    }
+
+    /// Columns of the default validation group in `layout`.
+    pub fn validation_cols(&self, layout: &Layout) -> Result<Vec<usize>> {
+        validation_cols(
+            layout,
+            self.params.validation_group.as_deref(),
+            &self.params.features,
+        )
+    }
+}
+
+impl Learner for GngModel {
+    fn fit(&mut self, data: &Data, t_max: usize, progress: Progress<'_>) -> Result<()> {
+        let state = train(&self.params, data, t_max, DecayMode::Lazy, progress)?;
+        self.state = Some(state);
+        Ok(())
+    }
+
+    fn network(&self) -> Option<&Network> {
+        self.state.as_ref().map(|s| &s.network)
+    }
+
+    fn nodes_raw(&self) -> Vec<f64> {
+        self.state
+            .as_ref()
+            .map(|s| s.scale.inverse(s.network.all_weights()))
+            .unwrap_or_default()
+    }
+
+    fn layout(&self) -> Option<&Layout> {
+        self.state.as_ref().map(|s| &s.layout)
+    }
+
+    fn history(&self) -> &History {
+        self.state
+            .as_ref()
+            .map_or(&self.empty_history, |s| &s.history)
+    }
+}
+
+fn train(
+    params: &GngParams,
+    data: &Data,
+    t_max: usize,
+    mode: DecayMode,
+    progress: Progress<'_>,
+) -> Result<State> {
+    let setup = Setup::new(
+        data,
+        &params.features,
+        params.validation_group.as_deref(),
+        params.normalize,
+        params.history_every,
+        params.history_samples,
+        params.seed,
+    )?;
+    let dim = setup.dim;
+    let mut r = rng(params.seed);
+    let mut order = RandomOrder::new(data.n_rows());
+    let mut net = Network::new(dim, setup.features.clone());
+    // Two nodes at two random distinct samples, joined by an edge of age 0.
+    for row in setup.two_rows(&mut r) {
+        net.add_node(setup.row(row), Some(row));
+    }
+    net.connect(0, 1);
+
+    let mut trainer = Trainer {
+        params,
+        decay: Decay::new(mode, params.beta, params.lam.min(t_max)),
+        eta_q: vec![0.0; setup.features.len()],
+        nb: Vec::new(),
+        w_r: vec![0.0; dim],
+        ages: AgeScratch::default(),
+        history: History::default(),
+        net,
+    };
+    run_chunked(t_max, 0, t_max, progress, |t| {
+        let row = order.next(&mut r);
+        let done = t + 1;
+        trainer.step(setup.row(row), done);
+        if params.history_every > 0 && (done % params.history_every == 0 || done == t_max) {
+            let err = setup.history_error(&trainer.net, data, params.normalize);
+            let net = &trainer.net;
+            trainer
+                .history
+                .record(done, net.n_nodes(), net.n_edges(), err);
+        }
+    })?;
+    let Trainer {
+        mut net,
+        decay,
+        history,
+        ..
+    } = trainer;
+    decay.sync_all(&mut net);
+    Ok(State {
+        layout: setup.layout,
+        scale: setup.scale,
+        network: net,
+        history,
+        prune: None,
+    })
+}
+
+/// The training loop's state and scratch space.
+struct Trainer<'a> {
+    params: &'a GngParams,
+    decay: Decay,
+    net: Network,
+    history: History,
+    eta_q: Vec<f64>,
+    nb: Vec<u32>,
+    w_r: Vec<f64>,
+    ages: AgeScratch,
+}
+
+impl Trainer<'_> {
+    /// Signal number `t` (1-based), `xi` in learning units: thesis 4.1 steps
+    /// 3-10.
+    fn step(&mut self, xi: &[f64], t: usize) {
+        let p = self.params;
+        let net = &mut self.net;
+        for (slot, &c) in self.eta_q.iter_mut().zip(net.eta()) {
+            *slot = xi[c];
+        }
+        let Some(nt) = net.nearest_two(&self.eta_q) else {
+            return;
+        };
+        let (s1, s2) = (nt.first, nt.second);
+        net.wins[s1] += 1;
+        // Step 4: connect, or refresh the edge's age.
+        if let Some((e, _)) = net.connect(s1, s2) {
+            *net.age_mut(e) = 0;
+        }
+        // Step 5: squared distance on the features.
+        self.decay.touch(net, s1);
+        net.error[s1] += nt.first_sq;
+        // Step 6: the whole weight vector moves.
+        self.nb.clear();
+        self.nb.extend(net.adjacency(s1).iter().map(|&(n, _)| n));
+        net.move_toward(s1, xi, p.eps_b);
+        for &n in &self.nb {
+            net.move_toward(n as usize, xi, p.eps_n);
+        }
+        // Steps 7-8.
+        self.ages.age_and_prune(net, s1, p.max_age);
+        // Step 9.
+        if t % p.lam == 0 {
+            self.insert(t);
+        }
+        // Step 10.
+        self.decay.end_step(&mut self.net);
+    }
+
+    /// Step 9: a node r between q (largest error) and f (q's neighbour with
+    /// the largest error); ties go to the lower id.
+    fn insert(&mut self, t: usize) {
+        let net = &mut self.net;
+        self.decay.sync_all(net);
+        if self.params.max_nodes.is_some_and(|m| net.n_nodes() >= m) {
+            if self.history.capped_at.is_none() {
+                self.history.capped_at = Some(t as u64);
+            }
+            return;
+        }
+        let mut q = 0;
+        for i in 1..net.n_nodes() {
+            if net.error[i] > net.error[q] {
+                q = i;
+            }
+        }
+        let mut f: Option<usize> = None;
+        for &(n, _) in net.adjacency(q) {
+            let n = n as usize;
+            let better = match f {
+                None => true,
+                Some(b) => net.error[n] > net.error[b] || (net.error[n] == net.error[b] && n < b),
+            };
+            if better {
+                f = Some(n);
+            }
+        }
+        let Some(f) = f else {
+            return;
+        };
+        for ((slot, &a), &b) in self.w_r.iter_mut().zip(net.weights(q)).zip(net.weights(f)) {
+            *slot = (a + b) / 2.0;
+        }
+        let r = net.add_node(&self.w_r, None);
+        net.disconnect(q, f);
+        net.connect(q, r);
+        net.connect(r, f);
+        let alpha = self.params.alpha;
+        net.error[q] *= alpha;
+        net.error[f] *= alpha;
+        net.error[r] = (net.error[q] + net.error[f]) / 2.0;
+        self.decay.adopt(net, r);
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::layout::Group;
+    use crate::sampling::unit;
+
+    /// Rows of `cols` columns with groups `(name, columns)`.
+    pub(crate) fn data_of(raw: Vec<f64>, dim: usize, groups: &[(&str, &[usize])]) -> Data {
+        let groups = groups
+            .iter()
+            .map(|(name, cols)| Group {
+                name: name.to_string(),
+                cols: cols.to_vec(),
+            })
+            .collect();
+        Data::new(raw, Layout::new(dim, groups).unwrap()).unwrap()
+    }
+
+    /// Uniform points in the unit square plus a third column, (x, y, x + y).
+    pub(crate) fn square(n: usize, seed: u64) -> Data {
+        let mut r = rng(seed);
+        let mut raw = Vec::new();
+        for _ in 0..n {
+            let (x, y) = (unit(&mut r), unit(&mut r));
+            raw.extend([x, y, x + y]);
+        }
+        data_of(raw, 3, &[("effector", &[0, 1]), ("angles", &[2])])
+    }
+
+    /// Points on the annulus 1 <= r <= 2, columns (x, y, angle).
+    pub(crate) fn annulus(n: usize, seed: u64) -> Data {
+        let mut r = rng(seed);
+        let mut raw = Vec::new();
+        for _ in 0..n {
+            let a = unit(&mut r) * std::f64::consts::TAU;
+            let rad = 1.0 + unit(&mut r);
+            raw.extend([rad * a.cos(), rad * a.sin(), a]);
+        }
+        data_of(raw, 3, &[("effector", &[0, 1]), ("angles", &[2])])
+    }
+
+    fn fit(params: GngParams, data: &Data, t_max: usize) -> GngModel {
+        let mut m = GngModel::new(params).unwrap();
+        m.fit(data, t_max, &mut |_, _| true).unwrap();
+        m
+    }
+
+    fn effector() -> Vec<String> {
+        vec!["effector".into()]
+    }
+
+    #[test]
+    fn grows_by_one_node_every_lambda_signals() {
+        let data = square(1000, 1);
+        let m = fit(
+            GngParams {
+                features: effector(),
+                max_age: 1_000_000,
+                lam: 100,
+                ..Default::default()
+            },
+            &data,
+            10_000,
+        );
+        let net = m.network().unwrap();
+        net.check_invariants().unwrap();
+        assert_eq!(net.n_nodes(), 2 + 10_000 / 100);
+        assert!((0..net.n_nodes()).all(|i| net.degree(i) > 0));
+        let h = m.history();
+        assert_eq!(h.iteration.len(), 20);
+        assert_eq!(h.nodes.last(), Some(&102));
+        assert!(h.validation_error.windows(2).any(|w| w[1] < w[0]));
+    }
+
+    /// Thesis parameters (7.1) on a 2-D annulus: 2 + 40000 / 200 = 202 nodes,
+    /// as in Table 7, when no node dies.
+    #[test]
+    fn thesis_parameters_give_202_nodes() {
+        let data = annulus(2700, 2);
+        for features in [effector(), Vec::new()] {
+            let m = fit(
+                GngParams {
+                    features,
+                    ..Default::default()
+                },
+                &data,
+                40_000,
+            );
+            let net = m.network().unwrap();
+            net.check_invariants().unwrap();
+            assert_eq!(net.n_nodes(), 202);
+            // A planar map: the edge count of a triangulation-like graph.
+            assert!(
+                net.n_edges() > 300 && net.n_edges() < 600,
+                "{}",
+                net.n_edges()
+            );
+        }
+    }
+
+    #[test]
+    fn lazy_decay_matches_the_naive_twin() {
+        let data = annulus(1500, 3);
+        for (features, beta) in [(effector(), 0.995), (Vec::new(), 0.9), (effector(), 1.0)] {
+            let params = GngParams {
+                features,
+                beta,
+                lam: 50,
+                max_age: 20,
+                ..Default::default()
+            };
+            let lazy = fit(params.clone(), &data, 20_000);
+            let mut naive = GngModel::new(params).unwrap();
+            naive.fit_naive_decay(&data, 20_000).unwrap();
+            let (a, b) = (lazy.network().unwrap(), naive.network().unwrap());
+            assert_eq!(a.all_weights(), b.all_weights());
+            assert_eq!(a.edges(), b.edges());
+            assert_eq!(lazy.history(), naive.history());
+            for i in 0..a.n_nodes() {
+                let (x, y) = (a.stored_error(i), b.stored_error(i));
+                // Relative, except below the normal range, where the naive
+                // twin's repeated products lose precision in subnormals.
+                assert!(
+                    (x - y).abs() <= 1e-11 * x.abs().max(y.abs()) + 1e-300,
+                    "node {i}: {x} vs {y}"
+                );
+            }
+        }
+    }
+
+    fn trainer(params: &GngParams, net: Network) -> Trainer<'_> {
+        Trainer {
+            params,
+            decay: Decay::new(DecayMode::Lazy, params.beta, params.lam),
+            eta_q: vec![0.0; net.eta().len()],
+            nb: Vec::new(),
+            w_r: vec![0.0; net.dim()],
+            ages: AgeScratch::default(),
+            history: History::default(),
+            net,
+        }
+    }
+
+    #[test]
+    fn edge_ages_refresh_and_expire() {
+        let params = GngParams {
+            max_age: 10,
+            lam: 1_000,
+            eps_b: 0.01,
+            eps_n: 0.0,
+            ..Default::default()
+        };
+        let mut net = Network::new(2, vec![0, 1]);
+        for p in [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [5.0, 5.0], [6.0, 5.0]] {
+            net.add_node(&p, None);
+        }
+        for (a, b, age) in [(0, 1, 30), (0, 2, 9), (3, 4, 40)] {
+            let (e, _) = net.connect(a, b).unwrap();
+            *net.age_mut(e) = age;
+        }
+        let mut tr = trainer(&params, net);
+        // s1 = 0, s2 = 1: edge 0-1 refreshed to 0 then aged to 1; 0-2 aged to 10.
+        tr.step(&[0.4, 0.0], 1);
+        let net = &tr.net;
+        assert_eq!(net.edge(net.find_edge(0, 1).unwrap()).age, 1);
+        assert_eq!(net.edge(net.find_edge(0, 2).unwrap()).age, 10);
+        // Edges not touching the winner do not age.
+        assert_eq!(net.edge(net.find_edge(3, 4).unwrap()).age, 40);
+        // Next win of node 0: 0-2 reaches 11 > 10 and goes; node 2 is left
+        // without edges and goes too (node 4 takes its id).
+        tr.step(&[0.4, 0.0], 2);
+        let net = &tr.net;
+        net.check_invariants().unwrap();
+        assert_eq!(net.n_nodes(), 4);
+        assert_eq!(net.n_edges(), 2);
+        assert_eq!(net.weights(2), &[6.0, 5.0]);
+        assert!(net.find_edge(2, 3).is_some());
+        assert_eq!(net.edge(net.find_edge(0, 1).unwrap()).age, 1);
+    }
+
+    #[test]
+    fn insertion_splits_the_largest_error_edge() {
+        let params = GngParams {
+            lam: 1,
+            eps_b: 0.5,
+            eps_n: 0.0,
+            beta: 1.0,
+            ..Default::default()
+        };
+        let mut net = Network::new(3, vec![0, 1]);
+        for p in [[0.0, 0.0, 10.0], [2.0, 0.0, 20.0], [0.0, 2.0, 30.0]] {
+            net.add_node(&p, None);
+        }
+        net.connect(0, 1);
+        net.connect(0, 2);
+        net.error[1] = 5.0;
+        net.error[2] = 1.0;
+        let mut tr = trainer(&params, net);
+        // Node 0 wins with error 9 (distance 3); f = node 1 (error 5).
+        tr.step(&[-3.0, 0.0, 10.0], 1);
+        let net = &tr.net;
+        net.check_invariants().unwrap();
+        assert_eq!(net.n_nodes(), 4);
+        // w_0 moved halfway to the sample before the insertion.
+        assert_eq!(net.weights(0), &[-1.5, 0.0, 10.0]);
+        assert_eq!(net.weights(3), &[0.25, 0.0, 15.0]);
+        assert!(net.find_edge(0, 1).is_none());
+        assert!(net.find_edge(0, 3).is_some() && net.find_edge(3, 1).is_some());
+        assert_eq!(net.stored_error(0), 4.5);
+        assert_eq!(net.stored_error(1), 2.5);
+        assert_eq!(net.stored_error(3), 3.5);
+    }
+
+    #[test]
+    fn node_cap_stops_insertion_and_is_recorded() {
+        let data = square(500, 4);
+        let m = fit(
+            GngParams {
+                max_nodes: Some(10),
+                ..Default::default()
+            },
+            &data,
+            4_000,
+        );
+        assert_eq!(m.network().unwrap().n_nodes(), 10);
+        // The 8th insertion (t = 1600) reaches 10 nodes; the next is refused.
+        assert_eq!(m.history().capped_at, Some(1800));
+    }
+
+    #[test]
+    fn same_seed_same_network() {
+        let data = annulus(800, 5);
+        let params = GngParams {
+            features: effector(),
+            seed: 11,
+            ..Default::default()
+        };
+        let a = fit(params.clone(), &data, 6_000);
+        let b = fit(params.clone(), &data, 6_000);
+        let bits =
+            |m: &GngModel| -> Vec<u64> { m.nodes_raw().iter().map(|v| v.to_bits()).collect() };
+        assert_eq!(bits(&a), bits(&b));
+        assert_eq!(a.network().unwrap().edges(), b.network().unwrap().edges());
+        assert_eq!(a.history(), b.history());
+        let c = fit(GngParams { seed: 12, ..params }, &data, 6_000);
+        assert_ne!(bits(&a), bits(&c));
+    }
+
+    #[test]
+    fn normalised_learning_reports_raw_units() {
+        let mut raw = Vec::new();
+        let mut r = rng(6);
+        for _ in 0..500 {
+            raw.extend([unit(&mut r) * 100.0, unit(&mut r), 7.0]);
+        }
+        let data = data_of(raw, 3, &[("xy", &[0, 1])]);
+        let m = fit(
+            GngParams {
+                features: vec!["xy".into()],
+                normalize: true,
+                ..Default::default()
+            },
+            &data,
+            2_000,
+        );
+        let nodes = m.nodes_raw();
+        assert!(nodes.chunks(3).all(|w| (0.0..=100.0).contains(&w[0])
+            && (0.0..=1.0).contains(&w[1])
+            && (w[2] - 7.0).abs() < 1e-12));
+        let internal = m.network().unwrap().all_weights();
+        assert!(internal.iter().all(|v| (-1e-12..=1.0 + 1e-12).contains(v)));
+        // No "effector" group: validation on the features.
+        assert_eq!(m.validation_group(), "xy");
+    }
+
+    #[test]
+    fn failures_leave_the_model_untouched() {
+        let data = square(200, 7);
+        let mut m = fit(GngParams::default(), &data, 1_000);
+        let before = m.nodes_raw();
+        let err = m
+            .fit(&data, 5_000, &mut |done, _| done < 2_000)
+            .unwrap_err();
+        assert_eq!(err, StragenError::Interrupted);
+        assert_eq!(m.nodes_raw(), before);
+        for (features, group) in [(vec!["wrist".to_string()], None), (vec![], Some("wrist"))] {
+            let mut m = GngModel::new(GngParams {
+                features,
+                validation_group: group.map(String::from),
+                ..Default::default()
+            })
+            .unwrap();
+            let err = m.fit(&data, 10, &mut |_, _| true).unwrap_err();
+            assert!(matches!(err, StragenError::UnknownGroup { .. }), "{err}");
+            assert!(m.network().is_none());
+        }
+    }
+
+    #[test]
+    fn each_bad_parameter_is_refused() {
+        let d = GngParams::default;
+        let cases: Vec<(&str, GngParams)> = vec![
+            ("eps_b", GngParams { eps_b: 0.0, ..d() }),
+            ("eps_b", GngParams { eps_b: 1.5, ..d() }),
+            (
+                "eps_b",
+                GngParams {
+                    eps_b: f64::NAN,
+                    ..d()
+                },
+            ),
+            ("eps_n", GngParams { eps_n: -0.1, ..d() }),
+            ("eps_n", GngParams { eps_n: 2.0, ..d() }),
+            ("max_age", GngParams { max_age: 0, ..d() }),
+            ("lam", GngParams { lam: 0, ..d() }),
+            ("alpha", GngParams { alpha: 0.0, ..d() }),
+            ("alpha", GngParams { alpha: 1.5, ..d() }),
+            ("beta", GngParams { beta: 0.0, ..d() }),
+            ("beta", GngParams { beta: 1.01, ..d() }),
+            (
+                "beta",
+                GngParams {
+                    beta: f64::NAN,
+                    ..d()
+                },
+            ),
+            (
+                "max_nodes",
+                GngParams {
+                    max_nodes: Some(1),
+                    ..d()
+                },
+            ),
+            (
+                "history_samples",
+                GngParams {
+                    history_samples: 0,
+                    ..d()
+                },
+            ),
+            (
+                "features",
+                GngParams {
+                    features: vec![String::new()],
+                    ..d()
+                },
+            ),
+            (
+                "validation_group",
+                GngParams {
+                    validation_group: Some(String::new()),
+                    ..d()
+                },
+            ),
+        ];
+        for (name, params) in cases {
+            match GngModel::new(params) {
+                Err(StragenError::InvalidParameter { name: got, .. }) => assert_eq!(got, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+        assert!(GngModel::new(GngParams {
+            history_every: 0,
+            history_samples: 0,
+            ..d()
+        })
+        .is_ok());
+    }
+}
