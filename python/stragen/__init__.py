@@ -4,8 +4,8 @@
 from __future__ import annotations
 
 from stragen import exceptions, models
-from stragen.models import Stragen
+from stragen.models import GNG, GWR, Stragen
 from stragen._core import __version__
 from stragen.exceptions import StragenError
 
-__all__ = ["__version__", "exceptions", "models", "Stragen", "StragenError"]
+__all__ = ["__version__", "exceptions", "models", "GNG", "GWR", "Stragen", "StragenError"]

@@ -14,7 +14,7 @@ import numpy as np
 from stragen import _core
 from stragen.exceptions import InvalidParameterError, ShapeError
 
-__all__ = ["Stragen", "as_training_data"]
+__all__ = ["GNG", "GWR", "Stragen", "as_training_data"]
 
 GroupsLike = Mapping[str, Sequence[int]]
 
@@ -175,7 +175,9 @@ class _Network:
 
         The mean distance from ``iterations`` Motor-Babbling samples of
         ``data`` to their nearest node, on the columns of ``group`` (default:
-        the neighbourhood group for STRAGEN). Raw units of that group, or the
+        the neighbourhood group for STRAGEN; for GNG and GWR their
+        ``validation_group``, else ``"effector"`` when the data has it, else
+        their features). Raw units of that group, or the
         data's min-max normalised units with ``normalized=True``.
         """
         array, pairs = as_training_data(data, groups if groups is not None else self.groups or None)
@@ -275,3 +277,187 @@ class Stragen(_Network):
     def prune_report(self) -> dict[str, int] | None:
         """What the off-line pruning phase removed (None when on-line)."""
         return self._model.prune_report
+
+
+def _groups_arg(name: str, value: Sequence[str] | str | None) -> list[str] | None:
+    """A list of group names (a single name is a one-group list)."""
+    if value is None:
+        return None
+    if isinstance(value, str):
+        return [value]
+    names = list(value)
+    if not all(isinstance(n, str) for n in names):
+        raise TypeError(f"{name} must be a group name or a list of group names, got {value!r}")
+    return names
+
+
+class GNG(_Network):
+    """Growing Neural Gas (Fritzke 1995; thesis ch. 4).
+
+    A node is inserted every ``lam`` signals between the node of largest
+    accumulated error and its neighbour of largest error; edges age and die
+    after ``max_age``. Samples are presented in uniform random order. The
+    defaults are the thesis's (section 7.1).
+
+    Parameters
+    ----------
+    features : str or list of str
+        Groups learned on: the nearest-node search and the error use their
+        columns, while adaptation moves the whole state vector (so nodes
+        carry the other columns along). Default: the whole vector.
+    eps_b, eps_n : float
+        Learning rates of the winner and of its neighbours. Defaults 0.1 and
+        0.007.
+    max_age : int
+        Maximum edge age a_max. Default 50.
+    lam : int
+        Signals between two insertions (lambda). Default 200, so 40000
+        signals give 202 nodes when no node dies (thesis Table 7).
+    alpha : float
+        Factor applied to the errors of q and f on insertion. Default 0.5.
+    beta : float
+        Factor applied to every error after every signal. Default 0.995.
+    max_nodes : int
+        Node cap; once reached no node is inserted. Default none.
+    normalize : bool
+        Learn in min-max normalised units. Default False: raw units, as in
+        the thesis. Nodes are always reported in raw units.
+    validation_group : str
+        Group of the history's validation error. Default ``"effector"`` when
+        the data has it, else the features.
+    history_every, history_samples : int
+        History record interval (0 disables; default 500) and validation
+        samples a record (default 1000).
+    seed : int
+        Random seed. Default 0.
+    """
+
+    _name = "GNG"
+
+    def __init__(
+        self,
+        *,
+        features: Sequence[str] | str | None = None,
+        eps_b: float | None = None,
+        eps_n: float | None = None,
+        max_age: int | None = None,
+        lam: int | None = None,
+        alpha: float | None = None,
+        beta: float | None = None,
+        max_nodes: int | None = None,
+        normalize: bool | None = None,
+        validation_group: str | None = None,
+        history_every: int | None = None,
+        history_samples: int | None = None,
+        seed: int | None = None,
+    ) -> None:
+        self._model = _core.Model.gng(
+            features=_groups_arg("features", features),
+            eps_b=eps_b,
+            eps_n=eps_n,
+            max_age=max_age,
+            lam=lam,
+            alpha=alpha,
+            beta=beta,
+            max_nodes=max_nodes,
+            normalize=normalize,
+            validation_group=validation_group,
+            history_every=history_every,
+            history_samples=history_samples,
+            seed=seed,
+        )
+
+
+class GWR(_Network):
+    """Grow When Required (Marsland, Shapiro and Nehmzow 2002; thesis ch. 5).
+
+    A node is inserted halfway between the winner and the sample when the
+    winner's activity ``exp(-distance)`` is below ``a_T`` and its firing
+    counter is below ``h_T`` (it has fired often); otherwise the winner and
+    its neighbours adapt, scaled by their firing counters. Samples are
+    presented in uniform random order. The defaults are the thesis's
+    (section 7.1).
+
+    Parameters
+    ----------
+    features : str or list of str
+        Groups learned on (nearest-node search and activity); adaptation
+        moves the whole state vector. Default: the whole vector.
+    eps_b, eps_n : float
+        Learning rates of the winner and of its neighbours, ``eps_n <
+        eps_b``. Defaults 0.2 and 0.006.
+    max_age : int
+        Maximum edge age a_max. Default 50.
+    a_T : float
+        Activity threshold in (0, 1). Default 0.8: a radius of
+        ``-ln 0.8 = 0.223`` in the features' units.
+    h_T : float
+        Firing threshold. Default 0.1.
+    h0 : float
+        Initial firing counter. Default 1.
+    s : float
+        Stimulus strength S. Default 1.
+    alpha_b, alpha_n, tau_b, tau_n : float
+        Constants of the firing counters of the winner and of its neighbours,
+        ``tau dh/dt = alpha (h0 - h) - S`` stepped once per win. Defaults
+        1.05, 1.05, 3.33 and 14.3.
+    max_nodes : int
+        Node cap; once reached the winner adapts instead of inserting and
+        ``history["capped_at"]`` says when. Default none.
+    normalize : bool
+        Learn in min-max normalised units. Default False: raw units, as in
+        the thesis. Nodes are always reported in raw units.
+    validation_group : str
+        Group of the history's validation error. Default ``"effector"`` when
+        the data has it, else the features.
+    history_every, history_samples : int
+        History record interval (0 disables; default 500) and validation
+        samples a record (default 1000).
+    seed : int
+        Random seed. Default 0.
+    """
+
+    _name = "GWR"
+
+    def __init__(
+        self,
+        *,
+        features: Sequence[str] | str | None = None,
+        eps_b: float | None = None,
+        eps_n: float | None = None,
+        max_age: int | None = None,
+        a_T: float | None = None,
+        h_T: float | None = None,
+        h0: float | None = None,
+        s: float | None = None,
+        alpha_b: float | None = None,
+        alpha_n: float | None = None,
+        tau_b: float | None = None,
+        tau_n: float | None = None,
+        max_nodes: int | None = None,
+        normalize: bool | None = None,
+        validation_group: str | None = None,
+        history_every: int | None = None,
+        history_samples: int | None = None,
+        seed: int | None = None,
+    ) -> None:
+        self._model = _core.Model.gwr(
+            features=_groups_arg("features", features),
+            eps_b=eps_b,
+            eps_n=eps_n,
+            max_age=max_age,
+            a_t=a_T,
+            h_t=h_T,
+            h0=h0,
+            s=s,
+            alpha_b=alpha_b,
+            alpha_n=alpha_n,
+            tau_b=tau_b,
+            tau_n=tau_n,
+            max_nodes=max_nodes,
+            normalize=normalize,
+            validation_group=validation_group,
+            history_every=history_every,
+            history_samples=history_samples,
+            seed=seed,
+        )

@@ -6,6 +6,8 @@ use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use stragen_core::layout::{Group, Layout};
+use stragen_core::models::gng::{GngModel, GngParams};
+use stragen_core::models::gwr::{GwrModel, GwrParams};
 use stragen_core::models::stragen::{Stragen, StragenParams};
 use stragen_core::models::{Data, Model};
 use stragen_core::StragenError;
@@ -108,6 +110,127 @@ impl PyModel {
         };
         Ok(PyModel {
             inner: Model::Stragen(Stragen::new(params).map_err(to_py)?),
+        })
+    }
+
+    /// A Growing Neural Gas model; `None` means the core's default for that
+    /// parameter. `features=[]` (the default) learns on the whole vector.
+    #[staticmethod]
+    #[pyo3(signature = (*, features=None, eps_b=None, eps_n=None, max_age=None, lam=None, alpha=None,
+                        beta=None, max_nodes=None, normalize=None, validation_group=None,
+                        history_every=None, history_samples=None, seed=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn gng(
+        features: Option<Vec<String>>,
+        eps_b: Option<f64>,
+        eps_n: Option<f64>,
+        max_age: Option<i64>,
+        lam: Option<i64>,
+        alpha: Option<f64>,
+        beta: Option<f64>,
+        max_nodes: Option<i64>,
+        normalize: Option<bool>,
+        validation_group: Option<String>,
+        history_every: Option<i64>,
+        history_samples: Option<i64>,
+        seed: Option<i128>,
+    ) -> PyResult<PyModel> {
+        let d = GngParams::default();
+        let params = GngParams {
+            features: features.unwrap_or(d.features),
+            eps_b: eps_b.unwrap_or(d.eps_b),
+            eps_n: eps_n.unwrap_or(d.eps_n),
+            max_age: max_age
+                .map(|v| count("max_age", v))
+                .transpose()?
+                .unwrap_or(d.max_age),
+            lam: lam.map(|v| count("lam", v)).transpose()?.unwrap_or(d.lam),
+            alpha: alpha.unwrap_or(d.alpha),
+            beta: beta.unwrap_or(d.beta),
+            max_nodes: max_nodes
+                .map(|v| count("max_nodes", v))
+                .transpose()?
+                .or(d.max_nodes),
+            normalize: normalize.unwrap_or(d.normalize),
+            validation_group: validation_group.or(d.validation_group),
+            history_every: history_every
+                .map(|v| count("history_every", v))
+                .transpose()?
+                .unwrap_or(d.history_every),
+            history_samples: history_samples
+                .map(|v| count("history_samples", v))
+                .transpose()?
+                .unwrap_or(d.history_samples),
+            seed: self::seed(seed)?.unwrap_or(d.seed),
+        };
+        Ok(PyModel {
+            inner: Model::Gng(GngModel::new(params).map_err(to_py)?),
+        })
+    }
+
+    /// A Grow When Required model; `None` means the core's default for that
+    /// parameter. `features=[]` (the default) learns on the whole vector.
+    #[staticmethod]
+    #[pyo3(signature = (*, features=None, eps_b=None, eps_n=None, max_age=None, a_t=None, h_t=None,
+                        h0=None, s=None, alpha_b=None, alpha_n=None, tau_b=None, tau_n=None,
+                        max_nodes=None, normalize=None, validation_group=None,
+                        history_every=None, history_samples=None, seed=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn gwr(
+        features: Option<Vec<String>>,
+        eps_b: Option<f64>,
+        eps_n: Option<f64>,
+        max_age: Option<i64>,
+        a_t: Option<f64>,
+        h_t: Option<f64>,
+        h0: Option<f64>,
+        s: Option<f64>,
+        alpha_b: Option<f64>,
+        alpha_n: Option<f64>,
+        tau_b: Option<f64>,
+        tau_n: Option<f64>,
+        max_nodes: Option<i64>,
+        normalize: Option<bool>,
+        validation_group: Option<String>,
+        history_every: Option<i64>,
+        history_samples: Option<i64>,
+        seed: Option<i128>,
+    ) -> PyResult<PyModel> {
+        let d = GwrParams::default();
+        let params = GwrParams {
+            features: features.unwrap_or(d.features),
+            eps_b: eps_b.unwrap_or(d.eps_b),
+            eps_n: eps_n.unwrap_or(d.eps_n),
+            max_age: max_age
+                .map(|v| count("max_age", v))
+                .transpose()?
+                .unwrap_or(d.max_age),
+            a_t: a_t.unwrap_or(d.a_t),
+            h_t: h_t.unwrap_or(d.h_t),
+            h0: h0.unwrap_or(d.h0),
+            s: s.unwrap_or(d.s),
+            alpha_b: alpha_b.unwrap_or(d.alpha_b),
+            alpha_n: alpha_n.unwrap_or(d.alpha_n),
+            tau_b: tau_b.unwrap_or(d.tau_b),
+            tau_n: tau_n.unwrap_or(d.tau_n),
+            max_nodes: max_nodes
+                .map(|v| count("max_nodes", v))
+                .transpose()?
+                .or(d.max_nodes),
+            normalize: normalize.unwrap_or(d.normalize),
+            validation_group: validation_group.or(d.validation_group),
+            history_every: history_every
+                .map(|v| count("history_every", v))
+                .transpose()?
+                .unwrap_or(d.history_every),
+            history_samples: history_samples
+                .map(|v| count("history_samples", v))
+                .transpose()?
+                .unwrap_or(d.history_samples),
+            seed: self::seed(seed)?.unwrap_or(d.seed),
+        };
+        Ok(PyModel {
+            inner: Model::Gwr(GwrModel::new(params).map_err(to_py)?),
         })
     }
 
