@@ -20,7 +20,11 @@
 //! ulps a step, so their errors agree to a relative 1e-12 or so. Only the
 //! choice of `q` and `f` depends on the errors; it could differ only if two
 //! errors tied to within that rounding, and the tests check that the two
-//! twins build the same network.
+//! twins build the same network. (Errors of nodes that have not won for some
+//! 140000 signals fall below the normal range of `f64`, where the naive
+//! twin's repeated products keep subnormal values the single product rounds
+//! to 0; a tie between such errors is the one place the twins could choose
+//! differently.)
 
 use super::{run_chunked, Data, Learner, Progress, State};
 use crate::graph::Network;
@@ -340,6 +344,10 @@ impl AgeScratch {
     }
 }
 
+/// Largest precomputed power of beta; longer gaps (only with `lam` above
+/// this) use `powf`.
+const MAX_POW_TABLE: usize = 1 << 16;
+
 /// How the global error decay is applied.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum DecayMode {
@@ -545,7 +553,7 @@ fn train(
 
     let mut trainer = Trainer {
         params,
-        decay: Decay::new(mode, params.beta, params.lam.min(t_max)),
+        decay: Decay::new(mode, params.beta, params.lam.min(t_max).min(MAX_POW_TABLE)),
         eta_q: vec![0.0; setup.features.len()],
         nb: Vec::new(),
         w_r: vec![0.0; dim],
@@ -973,6 +981,60 @@ pub(crate) mod tests {
             assert!(matches!(err, StragenError::UnknownGroup { .. }), "{err}");
             assert!(m.network().is_none());
         }
+    }
+
+    #[test]
+    fn gng_and_gwr_as_models() {
+        use crate::models::gwr::{GwrModel, GwrParams};
+        use crate::models::Model;
+        let data = annulus(600, 9);
+        let models = [
+            Model::Gng(GngModel::new(GngParams::default()).unwrap()),
+            Model::Gwr(
+                GwrModel::new(GwrParams {
+                    features: vec!["angles".into()],
+                    ..Default::default()
+                })
+                .unwrap(),
+            ),
+        ];
+        for (mut m, kind) in models.into_iter().zip(["gng", "gwr"]) {
+            assert_eq!(m.kind(), kind);
+            assert_eq!(m.default_q(), VALIDATION_Q);
+            assert_eq!(m.seed(), 0);
+            assert!(m.learner().network().is_none());
+            assert!(m.validation_error(&data, None, 100, None, None).is_err());
+            m.learner_mut().fit(&data, 3_000, &mut |_, _| true).unwrap();
+            assert!(m.prune_report().is_none());
+            // The layout has "effector": validation on it by default.
+            assert_eq!(m.default_validation_group(), "effector");
+            let v = m.validation_error(&data, None, 1_000, None, None).unwrap();
+            let on = m
+                .validation_error(&data, Some("effector"), 1_000, None, None)
+                .unwrap();
+            assert_eq!(v, on);
+            assert!(v.raw > 0.0 && v.normalized > 0.0);
+        }
+    }
+
+    #[test]
+    fn validation_defaults_follow_the_layout() {
+        let data = data_of(vec![0.0; 12], 4, &[("a", &[0]), ("b", &[2, 3])]);
+        let layout = data.layout();
+        let both = vec!["a".to_string(), "b".to_string()];
+        assert_eq!(validation_cols(layout, None, &both).unwrap(), vec![0, 2, 3]);
+        assert_eq!(validation_label(Some(layout), None, &both), "a+b");
+        assert_eq!(validation_label(Some(layout), None, &[]), "all");
+        assert_eq!(
+            validation_cols(layout, None, &[]).unwrap(),
+            vec![0, 1, 2, 3]
+        );
+        assert_eq!(
+            validation_cols(layout, Some("b"), &both).unwrap(),
+            vec![2, 3]
+        );
+        assert_eq!(validation_label(None, None, &both), "effector");
+        assert!(validation_cols(layout, Some("effector"), &both).is_err());
     }
 
     #[test]
