@@ -215,12 +215,19 @@ pub(crate) fn validation_label(
 /// Where a GNG or GWR learns: data in learning units, columns, the scale back
 /// to raw units and the history's validation rows.
 pub(crate) struct Setup<'a> {
+    /// The training data's layout.
     pub layout: Layout,
+    /// Columns of the state vector.
     pub dim: usize,
+    /// Feature columns: the network's search (eta) columns.
     pub features: Vec<usize>,
+    /// Columns of the history's validation error.
     pub val_cols: Vec<usize>,
+    /// Raw units to learning units (the identity unless normalising).
     pub scale: MinMax,
+    /// The data in learning units, row-major.
     pub learn: Cow<'a, [f64]>,
+    /// Data rows of the history's validation stream.
     pub history_rows: Vec<usize>,
 }
 
