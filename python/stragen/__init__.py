@@ -7,7 +7,7 @@ from stragen import datasets, exceptions, models, robots
 from stragen._core import __version__
 from stragen.datasets import Dataset
 from stragen.exceptions import StragenError
-from stragen.models import Stragen, load
+from stragen.models import GNG, GWR, Stragen, load
 
 __all__ = [
     "__version__",
@@ -16,6 +16,8 @@ __all__ = [
     "models",
     "robots",
     "Dataset",
+    "GNG",
+    "GWR",
     "Stragen",
     "StragenError",
     "load",

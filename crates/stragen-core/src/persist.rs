@@ -14,6 +14,8 @@
 use crate::graph::{Edge, Network};
 use crate::layout::Layout;
 use crate::metrics::History;
+use crate::models::gng::{GngModel, GngParams};
+use crate::models::gwr::{GwrModel, GwrParams};
 use crate::models::stragen::{Stragen, StragenParams};
 use crate::models::{Model, State};
 use crate::normalize::MinMax;
@@ -176,6 +178,8 @@ fn restore_state(s: StateSnapshot) -> Result<State> {
 pub fn to_json(model: &Model) -> Result<String> {
     let (params, state) = match model {
         Model::Stragen(m) => (serde_json::to_value(m.params()), m.state()),
+        Model::Gng(m) => (serde_json::to_value(m.params()), m.state()),
+        Model::Gwr(m) => (serde_json::to_value(m.params()), m.state()),
     };
     let params = params.map_err(|e| bad(e.to_string()))?;
     let doc = serde_json::json!({
@@ -224,15 +228,34 @@ pub fn from_json(text: &str) -> Result<Model> {
             Some(restore_state(snap)?)
         }
     };
+    fn build<P: serde::de::DeserializeOwned, M>(
+        params: Value,
+        make: impl FnOnce(P) -> Result<M>,
+    ) -> Result<M> {
+        let params: P = serde_json::from_value(params).map_err(|e| bad(format!("params: {e}")))?;
+        make(params).map_err(|e| bad(format!("params: {e}")))
+    }
     match kind {
         "stragen" => {
-            let params: StragenParams =
-                serde_json::from_value(params).map_err(|e| bad(format!("params: {e}")))?;
-            let mut m = Stragen::new(params).map_err(|e| bad(format!("params: {e}")))?;
+            let mut m = build::<StragenParams, _>(params, Stragen::new)?;
             if let Some(s) = state {
                 m.set_state(s);
             }
             Ok(Model::Stragen(m))
+        }
+        "gng" => {
+            let mut m = build::<GngParams, _>(params, GngModel::new)?;
+            if let Some(s) = state {
+                m.set_state(s);
+            }
+            Ok(Model::Gng(m))
+        }
+        "gwr" => {
+            let mut m = build::<GwrParams, _>(params, GwrModel::new)?;
+            if let Some(s) = state {
+                m.set_state(s);
+            }
+            Ok(Model::Gwr(m))
         }
         other => Err(bad(format!("unknown model kind {other:?}"))),
     }
