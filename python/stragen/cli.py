@@ -1,8 +1,8 @@
 """The ``stragen`` command line.
 
 One parser with a subcommand per job; each subcommand is one function
-``_cmd_<name>(args) -> int``. Today: ``dataset``. (``train``, ``plan``,
-``plot`` and ``thesis`` will join it.)
+``_cmd_<name>(args) -> int``: ``dataset``, ``train``, ``thesis`` (``plan``
+and ``plot`` of trained maps will join them).
 
 User errors (bad arguments, invalid parameters, unwritable paths) print one
 line, ``stragen: error: ...``, to stderr and return exit code 2, without a
@@ -77,6 +77,53 @@ def _cmd_dataset(args: argparse.Namespace) -> int:
     return 0
 
 
+_MODELS = ("stragen", "gng", "gwr")
+
+
+def _load_data(path: str):
+    """A Dataset from an .npz file written by ``stragen dataset``."""
+    from stragen.datasets import Dataset
+
+    return Dataset.load(path)
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    """``stragen train DATA.npz --model stragen|gng|gwr --t-max N --out NET.json``."""
+    import stragen
+
+    ds = _load_data(args.data)
+    groups = args.groups.split(",") if args.groups else None
+    if args.model == "stragen":
+        kwargs = {"online": not args.offline}
+        if groups:
+            kwargs["neighborhood"] = groups[0]
+            kwargs["activity"] = groups
+        if args.p is not None:
+            kwargs["p"] = args.p
+        net = stragen.Stragen(seed=args.seed, **kwargs)
+    else:
+        if args.offline or args.p is not None:
+            raise UsageError("--offline and --p apply to --model stragen only")
+        cls = stragen.GNG if args.model == "gng" else stragen.GWR
+        net = cls(features=groups, seed=args.seed)
+    net.fit(ds, args.t_max, progress=not args.quiet)
+    net.save(args.out)
+    if not args.quiet:
+        err = net.validation_error(ds, args.validation_iterations, group="effector" if "effector" in ds.groups else None)
+        print(f"wrote {args.out}: {net.n_nodes} nodes, {net.n_edges} edges, validation error {err:.5f}")
+    return 0
+
+
+def _cmd_thesis(args: argparse.Namespace) -> int:
+    """``stragen thesis --out DIR [--seeds N] [--quick]``."""
+    from stragen import thesis
+
+    log = (lambda _msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
+    path = thesis.run(args.out, seeds=args.seeds, quick=args.quick, progress=not args.quiet, log=log)
+    print(f"wrote {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``stragen`` argument parser, one subparser per subcommand."""
     from stragen import __version__
@@ -106,6 +153,38 @@ def build_parser() -> argparse.ArgumentParser:
         help="puma560: minimum distance between kept effector positions (default 0.15)",
     )
     p.set_defaults(handler=_cmd_dataset)
+
+    p = sub.add_parser(
+        "train",
+        help="train a network on a dataset file and save it (.json)",
+        description="Train STRAGEN, GNG or GWR on a dataset written by 'stragen dataset'.",
+    )
+    p.add_argument("data", metavar="DATA.npz", help="dataset file")
+    p.add_argument("--model", choices=_MODELS, default="stragen", help="which network (default stragen)")
+    p.add_argument("--t-max", type=_non_negative_int, default=40_000, help="training iterations (default 40000)")
+    p.add_argument("--seed", type=_non_negative_int, default=0, help="random seed (default 0)")
+    p.add_argument(
+        "--groups",
+        metavar="G[,G...]",
+        help="STRAGEN: neighbourhood group then activity groups (default effector); GNG/GWR: features (default all)",
+    )
+    p.add_argument("--p", type=_non_negative_float, default=None, help="STRAGEN insertion distance P")
+    p.add_argument("--offline", action="store_true", help="STRAGEN: off-line pruning phase instead of on-line pruning")
+    p.add_argument("--validation-iterations", type=_non_negative_int, default=40_000, help="samples for the reported validation error")
+    p.add_argument("--out", required=True, metavar="NET.json", help="output model file")
+    p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    p.set_defaults(handler=_cmd_train)
+
+    p = sub.add_parser(
+        "thesis",
+        help="reproduce the thesis's Tables 7 and 8 and Figures 26-36",
+        description="Train GNG, GWR and STRAGEN on both thesis datasets and write report.md and PNG figures.",
+    )
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--seeds", type=_non_negative_int, default=1, help="number of seeds (default 1)")
+    p.add_argument("--quick", action="store_true", help="a tenth of the iterations: every step, every file, fast")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.set_defaults(handler=_cmd_thesis)
     return parser
 
 

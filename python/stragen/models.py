@@ -127,6 +127,13 @@ class _Network:
         return self
 
     @property
+    def params(self) -> dict[str, Any]:
+        """Every parameter, with the core's defaults filled in."""
+        import json
+
+        return json.loads(self._model.params_json())
+
+    @property
     def n_nodes(self) -> int:
         """Number of nodes (0 before training)."""
         return self._model.n_nodes

@@ -42,6 +42,11 @@ THESIS: dict[str, Any] = {
 
 MODELS = ("GNG", "GWR", "STRAGEN on-line", "STRAGEN off-line")
 
+#: STRAGEN's P per robot. The two-link value is the core's default, calibrated
+#: so the on-line map has Table 7's 418 nodes; the PUMA 560 value is
+#: calibrated the same way on the 778 nodes of thesis 7.1.1 (see the README).
+P = {"two-link": None, "puma560": 0.0428}
+
 
 @dataclasses.dataclass
 class Run:
@@ -106,15 +111,15 @@ def train_all(
         ("GWR", GWR(features=["effector"], seed=seed), data_rad, "effector position, random order"),
         (
             "STRAGEN on-line",
-            Stragen(neighborhood="effector", activity=["effector"], online=True, seed=seed),
+            Stragen(neighborhood="effector", activity=["effector"], online=True, p=P[robot], seed=seed),
             data_rad,
-            "eta = zeta = effector, Motor Babbling Q = 100",
+            "eta = zeta = effector, Q = 100, P = {p}",
         ),
         (
             "STRAGEN off-line",
-            Stragen(neighborhood="effector", activity=["effector"], online=False, seed=seed),
+            Stragen(neighborhood="effector", activity=["effector"], online=False, p=P[robot], seed=seed),
             data_rad,
-            "eta = zeta = effector, pruning for t_max draws",
+            "as on-line, then pruning for t_max draws",
         ),
     ]
     runs = []
@@ -123,6 +128,7 @@ def train_all(
         net.fit(data, schedule[name], progress=progress)
         seconds = time.perf_counter() - start
         err = net.validation_error(data, iters, group="effector")
+        setting = setting.format(**net.params)
         runs.append(Run(robot, name, seed, setting, schedule[name], net, err, seconds))
     return runs
 

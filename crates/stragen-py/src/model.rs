@@ -440,6 +440,11 @@ impl PyModel {
         Ok((v.raw, v.normalized))
     }
 
+    /// The parameters, every default filled in, as a JSON object.
+    fn params_json(&self) -> String {
+        self.inner.params_json()
+    }
+
     /// The model as a versioned JSON document (see `stragen_core::persist`).
     fn to_json(&self, py: Python<'_>) -> PyResult<String> {
         let model = &self.inner;

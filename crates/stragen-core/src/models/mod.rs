@@ -173,6 +173,16 @@ impl Model {
         }
     }
 
+    /// The model's parameters as a JSON object (every default filled in).
+    pub fn params_json(&self) -> String {
+        let value = match self {
+            Model::Stragen(m) => serde_json::to_string(m.params()),
+            Model::Gng(m) => serde_json::to_string(m.params()),
+            Model::Gwr(m) => serde_json::to_string(m.params()),
+        };
+        value.unwrap_or_else(|_| "{}".into())
+    }
+
     /// What the off-line pruning phase removed (STRAGEN off-line only).
     pub fn prune_report(&self) -> Option<crate::prune::PruneReport> {
         match self {
