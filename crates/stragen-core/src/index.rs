@@ -88,11 +88,29 @@ impl BestTwo {
 /// Brute-force nearest two of `q` among the rows of `coords` (`dim` columns).
 /// The naive twin of the grid search. `None` with fewer than two points.
 pub fn brute_nearest_two(coords: &[f64], dim: usize, q: &[f64]) -> Option<NearestTwo> {
-    let mut best = BestTwo::EMPTY;
-    for (i, p) in coords.chunks_exact(dim).enumerate() {
-        best.offer(sq_dist(p, q), i);
+    fn scan<const K: usize>(coords: &[f64], q: &[f64]) -> Option<NearestTwo> {
+        let q: &[f64; K] = q.first_chunk()?;
+        let mut best = BestTwo::EMPTY;
+        for (i, p) in coords.chunks_exact(K).enumerate() {
+            if let Some(p) = p.first_chunk::<K>() {
+                best.offer(sq_dist(p, q), i);
+            }
+        }
+        best.result()
     }
-    best.result()
+    match dim {
+        1 => scan::<1>(coords, q),
+        2 => scan::<2>(coords, q),
+        3 => scan::<3>(coords, q),
+        4 => scan::<4>(coords, q),
+        _ => {
+            let mut best = BestTwo::EMPTY;
+            for (i, p) in coords.chunks_exact(dim).enumerate() {
+                best.offer(sq_dist(p, q), i);
+            }
+            best.result()
+        }
+    }
 }
 
 /// Brute-force nearest point of `q`: `(id, squared distance)`.
@@ -185,7 +203,8 @@ impl Grid {
     }
 
     fn cell_coord(&self, p: &[f64], axis: usize) -> usize {
-        let c = ((p[axis] - self.lo[axis]) / self.cell).floor();
+        // Truncation is floor for the positive values that reach the cast.
+        let c = (p[axis] - self.lo[axis]) / self.cell;
         if c <= 0.0 {
             0
         } else {
