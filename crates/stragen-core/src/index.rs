@@ -137,6 +137,34 @@ pub struct Grid {
     cells: Vec<Vec<u32>>,
     /// For each id: its cell and its position in that cell's list.
     slot: Vec<(u32, u32)>,
+    /// Flat-index offsets of the cells of rings 0..=FAST_RINGS, for queries
+    /// whose ring lies wholly inside the grid (no bounds checks needed).
+    ring_offsets: Vec<Vec<isize>>,
+}
+
+/// Rings searched through precomputed offsets.
+const FAST_RINGS: usize = 2;
+
+/// Flat offsets of every cell at each Chebyshev ring 0..=FAST_RINGS.
+fn ring_offsets(shape: &[usize]) -> Vec<Vec<isize>> {
+    let dim = shape.len();
+    let mut rings = vec![Vec::new(); FAST_RINGS + 1];
+    if dim == 0 || dim > GRID_MAX_DIM {
+        return rings;
+    }
+    let span = 2 * FAST_RINGS + 1;
+    for code in 0..span.pow(dim as u32) {
+        let mut rest = code;
+        let (mut flat, mut ring) = (0isize, 0usize);
+        for &extent in shape {
+            let o = (rest % span) as isize - FAST_RINGS as isize;
+            rest /= span;
+            flat = flat * extent as isize + o;
+            ring = ring.max(o.unsigned_abs());
+        }
+        rings[ring].push(flat);
+    }
+    rings
 }
 
 impl Grid {
@@ -169,9 +197,10 @@ impl Grid {
             dim,
             lo: lo.to_vec(),
             cell,
-            shape,
             cells: vec![Vec::new(); n_cells],
             slot: Vec::new(),
+            ring_offsets: ring_offsets(&shape),
+            shape,
         }
     }
 
@@ -365,7 +394,28 @@ impl Grid {
         let center = self.center(q);
         let mut best = BestTwo::EMPTY;
         let mut r = 0;
+        let flat = center
+            .iter()
+            .zip(&self.shape)
+            .fold(0, |f, (&c, &n)| f * n + c);
         loop {
+            if r <= FAST_RINGS && (0..K).all(|a| center[a] >= r && center[a] + r < self.shape[a]) {
+                // The ring lies inside the grid: walk the precomputed offsets.
+                for &off in &self.ring_offsets[r] {
+                    for &id in &self.cells[(flat as isize + off) as usize] {
+                        let id = id as usize;
+                        if let Some(p) = coords[id * K..].first_chunk::<K>() {
+                            best.offer(sq_dist(p, q), id);
+                        }
+                    }
+                }
+                let gap = self.covered_gap(q, &center, r);
+                if gap.is_infinite() || best.d2 < gap * gap * (1.0 - 1e-9) {
+                    return best.result();
+                }
+                r += 1;
+                continue;
+            }
             let inside = self.for_ring(&center, r, |id| {
                 let id = id as usize;
                 if let Some(p) = coords[id * K..].first_chunk::<K>() {
