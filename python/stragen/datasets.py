@@ -6,6 +6,13 @@ positions of a robot's landmarks (see :mod:`stragen.robots`) followed by its
 joint variables. Lengths are in the robot's unit; angles in radians unless
 ``degrees=True``.
 
+Every generator can also record static gravity torques (``torques=True``:
+columns ``tau1..tau<dof>`` in a ``torques`` group, see
+:meth:`stragen.robots.DHRobot.gravity_torques`) and leave out the
+configurations whose links touch workspace obstacles (``obstacles=``, see
+:mod:`stragen.obstacles`). Neither changes the random draws: the other
+columns of the remaining rows are the same as without them.
+
 Every generator takes an explicit ``seed`` and draws from
 ``numpy.random.default_rng(seed)``: the same seed gives the same rows on the
 same machine and library versions. Nothing loops over samples in Python.
@@ -36,6 +43,7 @@ from stragen.exceptions import (
     ShapeError,
     UnknownGroupError,
 )
+from stragen.obstacles import Obstacle, _as_obstacles, collides
 from stragen.robots import DHRobot, Puma560, TwoLink
 
 __all__ = ["Dataset", "two_link", "puma560", "uniform", "FORMAT", "FORMAT_VERSION"]
@@ -465,6 +473,53 @@ def _robot_meta(robot: DHRobot) -> dict[str, Any]:
     }
 
 
+def _check_extras(
+    robot: DHRobot, torques: Any, masses: Any, obstacles: Any
+) -> tuple[bool, list[float] | None, tuple[Obstacle, ...]]:
+    """Validated ``torques`` flag, masses (as a list, or None) and obstacles."""
+    if not isinstance(torques, (bool, np.bool_)):
+        raise InvalidParameterError(f"torques must be True or False, got {torques!r}")
+    torques = bool(torques)
+    masses_list: list[float] | None = None
+    if masses is not None:
+        if not torques:
+            raise InvalidParameterError("masses are only used with torques=True")
+        robot.gravity_torques(np.zeros((0, robot.dof)), masses)  # validates them
+        masses_list = [float(v) for v in np.asarray(masses, dtype=np.float64)]
+    return torques, masses_list, _as_obstacles(obstacles, robot)
+
+
+def _add_torque_layout(
+    robot: DHRobot, columns: list[str], groups: dict[str, list[int]], units: dict[str, str]
+) -> None:
+    """Append the ``tau1..tau<dof>`` columns and the ``torques`` group, in place."""
+    groups["torques"] = list(range(len(columns), len(columns) + robot.dof))
+    columns += [f"tau{i + 1}" for i in range(robot.dof)]
+    units["torques"] = f"N·{robot.unit}"
+
+
+def _extras_meta(
+    robot: DHRobot,
+    torques: bool,
+    masses: list[float] | None,
+    obstacles: tuple[Obstacle, ...],
+    removed: int,
+) -> dict[str, Any]:
+    """The metadata of torques and obstacles: only the keys of features in use."""
+    meta: dict[str, Any] = {}
+    if torques:
+        meta["torques"] = {
+            "masses": masses if masses is not None else [1.0] * robot.dof,
+            "g": 9.81,
+            "gravity": robot.default_gravity.tolist(),
+            "mass_points": "link midpoints (DHRobot.link_midpoints)",
+        }
+    if obstacles:
+        meta["obstacles"] = [o.to_dict() for o in obstacles]
+        meta["in_collision"] = int(removed)
+    return meta
+
+
 def _growing(
     rng: np.random.Generator, n_series: int, step: float, limit: float, block: int
 ) -> tuple[npt.NDArray[np.int64], FloatArray]:
@@ -488,7 +543,15 @@ def _growing(
 # --------------------------------------------------------------- generators
 
 
-def two_link(seed: int = 0, degrees: bool = False, robot: DHRobot | None = None) -> Dataset:
+def two_link(
+    seed: int = 0,
+    degrees: bool = False,
+    robot: DHRobot | None = None,
+    *,
+    torques: bool = False,
+    masses: npt.ArrayLike | None = None,
+    obstacles: Obstacle | Sequence[Obstacle] = (),
+) -> Dataset:
     """The two-link arm's dataset of thesis section 2.2.3.
 
     For ``theta1 = 0, 3, ..., 357`` degrees, ``theta2`` starts at 0 and grows
@@ -510,17 +573,36 @@ def two_link(seed: int = 0, degrees: bool = False, robot: DHRobot | None = None)
         The arm; :class:`stragen.robots.TwoLink` ``(a1=2, a2=1.5)`` by
         default. It needs two joints and ``elbow`` and ``effector``
         landmarks.
+    torques : bool, default False
+        Append the static gravity torques ``tau1, tau2`` (group
+        ``torques``): :meth:`stragen.robots.DHRobot.gravity_torques` with
+        point masses at the link midpoints, ``g = 9.81`` and gravity along
+        ``-y`` (the arm moves in a vertical plane). With masses in kg, the
+        unit is ``N·<robot unit>`` (``N·cm`` for the thesis arm).
+    masses : (2,) array_like, optional
+        Link masses for the torques (1 each by default); only with
+        ``torques=True``.
+    obstacles : Obstacle or sequence of Obstacle, default ()
+        Workspace obstacles (:mod:`stragen.obstacles`): every generated
+        configuration whose links touch one is left out. The other rows are
+        unchanged. ``meta`` records the shapes (``"obstacles"``, as
+        :meth:`~stragen.obstacles.Obstacle.to_dict`) and how many rows were
+        left out (``"in_collision"``).
 
     Returns
     -------
     Dataset
-        Columns ``elbow_x, elbow_y, effector_x, effector_y, theta1, theta2``;
-        groups ``elbow``, ``effector``, ``angles``.
+        Columns ``elbow_x, elbow_y, effector_x, effector_y, theta1, theta2``
+        (then ``tau1, tau2`` with ``torques=True``); groups ``elbow``,
+        ``effector``, ``angles`` (and ``torques``).
 
     Raises
     ------
     InvalidParameterError
-        A negative or non-integer seed, or an unsuitable robot.
+        A negative or non-integer seed, an unsuitable robot, masses without
+        ``torques=True``, or invalid obstacles (a 3-D robot with 2-D shapes).
+    ShapeError, NonFiniteError
+        Masses of the wrong length or non-finite.
     """
     seed = _check_seed(seed)
     robot = TwoLink() if robot is None else _check_robot(robot, "robot")
@@ -529,13 +611,25 @@ def two_link(seed: int = 0, degrees: bool = False, robot: DHRobot | None = None)
             "two_link needs a two-joint robot with 'elbow' and 'effector' landmarks, "
             f"got {robot!r} with landmarks {list(robot.landmarks)}"
         )
+    torques, masses, shapes = _check_extras(robot, torques, masses, obstacles)
     rng = np.random.default_rng(seed)
     theta1 = np.arange(0.0, 358.0, 3.0)
     series, theta2 = _growing(rng, theta1.size, 30.0, 330.0, block=64)
     q_deg = np.column_stack([theta1[series], theta2])
+    removed = 0
+    if shapes:
+        free = ~collides(robot, np.deg2rad(q_deg), shapes)
+        removed = int(free.size - np.count_nonzero(free))
+        q_deg = q_deg[free]
+    q = np.deg2rad(q_deg)
     columns, groups, units = _layout(robot, degrees)
+    width = len(columns)
+    if torques:
+        _add_torque_layout(robot, columns, groups, units)
     data = np.empty((q_deg.shape[0], len(columns)))
-    _fill(robot, np.deg2rad(q_deg), data, degrees)
+    _fill(robot, q, data[:, :width], degrees)
+    if torques:
+        data[:, width:] = robot.gravity_torques(q, masses)
     if degrees:
         data[:, groups["angles"]] = q_deg  # the generated degrees, exactly
     meta = {
@@ -545,6 +639,7 @@ def two_link(seed: int = 0, degrees: bool = False, robot: DHRobot | None = None)
         "parameters": {"theta1_step_deg": 3, "theta1_max_deg": 357, "theta2_step_deg": 30, "theta2_max_deg": 330},
         "rows": int(data.shape[0]),
         **_robot_meta(robot),
+        **_extras_meta(robot, torques, masses, shapes, removed),
     }
     return Dataset(data, columns, groups, units, meta)
 
@@ -569,6 +664,10 @@ def puma560(
     robot: DHRobot | None = None,
     min_dist: float = 0.15,
     degrees: bool = False,
+    *,
+    torques: bool = False,
+    masses: npt.ArrayLike | None = None,
+    obstacles: Obstacle | Sequence[Obstacle] = (),
 ) -> Dataset:
     """The PUMA 560 dataset of thesis section 2.3.3.
 
@@ -598,19 +697,40 @@ def puma560(
         Minimum effector distance between kept points, in the robot's unit.
     degrees : bool, default False
         Record the angles in degrees instead of radians.
+    torques : bool, default False
+        Append the static gravity torques ``tau1..tau<dof>`` (group
+        ``torques``): :meth:`stragen.robots.DHRobot.gravity_torques` with
+        point masses at the link midpoints, ``g = 9.81`` and gravity along
+        ``-z``. With masses in kg, the unit is ``N·<robot unit>`` (``N·cm``
+        for the thesis robot, ``N·m`` for :meth:`~stragen.robots.Puma560.corke`).
+    masses : (dof,) array_like, optional
+        Link masses for the torques (1 each by default); only with
+        ``torques=True``.
+    obstacles : Obstacle or sequence of Obstacle, default ()
+        3-D workspace obstacles (:class:`~stragen.obstacles.Sphere`,
+        :class:`~stragen.obstacles.Box`): candidates whose links touch one
+        are removed *before* the min-distance filter, so the filter only
+        sees free points (a free point may then be kept where, without the
+        obstacles, a colliding neighbour would have shadowed it). ``meta``
+        records the shapes and how many candidates collided
+        (``"in_collision"``).
 
     Returns
     -------
     Dataset
         Columns ``elbow_x/y/z, wrist_x/y/z, effector_x/y/z, theta1..theta6``
-        (for the PUMA presets); groups ``elbow``, ``wrist``, ``effector``,
-        ``angles``.
+        (for the PUMA presets; then ``tau1..tau6`` with ``torques=True``);
+        groups ``elbow``, ``wrist``, ``effector``, ``angles`` (and
+        ``torques``).
 
     Raises
     ------
     InvalidParameterError
-        A bad seed, a negative or non-finite ``min_dist``, or an unsuitable
-        robot.
+        A bad seed, a negative or non-finite ``min_dist``, an unsuitable
+        robot, masses without ``torques=True``, or invalid obstacles (2-D
+        shapes with this 3-D robot).
+    ShapeError, NonFiniteError
+        Masses of the wrong length or non-finite.
     """
     seed = _check_seed(seed)
     robot = Puma560.thesis() if robot is None else _check_robot(robot, "robot")
@@ -624,13 +744,25 @@ def puma560(
             "puma560 needs a robot whose first three joints are revolute and that has an "
             f"'effector' landmark, got {robot!r}"
         )
+    torques, masses, shapes = _check_extras(robot, torques, masses, obstacles)
     q_deg = _puma_candidates(seed, robot.dof)
+    candidates = int(q_deg.shape[0])
+    removed = 0
+    if shapes:
+        free = ~collides(robot, np.deg2rad(q_deg), shapes)
+        removed = int(free.size - np.count_nonzero(free))
+        q_deg = q_deg[free]
     q = np.deg2rad(q_deg)
     effector = robot.locate(q, ["effector"])["effector"]
     keep = _core.min_dist_filter(effector, min_dist)
     columns, groups, units = _layout(robot, degrees)
+    width = len(columns)
+    if torques:
+        _add_torque_layout(robot, columns, groups, units)
     data = np.empty((keep.size, len(columns)))
-    _fill(robot, q[keep], data, degrees)
+    _fill(robot, q[keep], data[:, :width], degrees)
+    if torques:
+        data[:, width:] = robot.gravity_torques(q[keep], masses)
     if degrees:
         data[:, groups["angles"]] = q_deg[keep][:, [i for i, j in enumerate(robot.joint_types) if j == "revolute"]]
     meta = {
@@ -645,10 +777,11 @@ def puma560(
             "theta3_step_deg": 90,
             "theta3_max_deg": 270,
             "min_dist": min_dist,
-            "candidates": int(q_deg.shape[0]),
+            "candidates": candidates,
         },
         "rows": int(data.shape[0]),
         **_robot_meta(robot),
+        **_extras_meta(robot, torques, masses, shapes, removed),
     }
     return Dataset(data, columns, groups, units, meta)
 
@@ -658,6 +791,10 @@ def uniform(
     n: int,
     seed: int = 0,
     degrees: bool = False,
+    *,
+    torques: bool = False,
+    masses: npt.ArrayLike | None = None,
+    obstacles: Obstacle | Sequence[Obstacle] = (),
 ) -> Dataset:
     """Random configurations drawn uniformly within the robot's joint limits.
 
@@ -677,19 +814,36 @@ def uniform(
         Seed of the generator (non-negative).
     degrees : bool, default False
         Record revolute joint variables in degrees.
+    torques : bool, default False
+        Append the static gravity torques ``tau1..tau<dof>`` (group
+        ``torques``, unit ``N·<robot unit>`` with masses in kg):
+        :meth:`stragen.robots.DHRobot.gravity_torques` with ``g = 9.81``
+        and the robot's :attr:`~stragen.robots.DHRobot.default_gravity`
+        (``-y`` for a planar arm, ``-z`` otherwise).
+    masses : (dof,) array_like, optional
+        Link masses for the torques (1 each by default); only with
+        ``torques=True``.
+    obstacles : Obstacle or sequence of Obstacle, default ()
+        Workspace obstacles (:mod:`stragen.obstacles`): the ``n`` draws are
+        made as without obstacles and those whose links touch one are left
+        out, so the dataset has at most ``n`` rows. ``meta`` records the
+        shapes and how many draws collided (``"in_collision"``).
 
     Returns
     -------
     Dataset
         The robot's landmarks (e.g. ``elbow``, ``wrist``, ``effector``) then
         its joint variables (``theta1...``; ``d<i>`` for prismatic joints, in
-        a ``displacements`` group).
+        a ``displacements`` group), then ``tau1...`` with ``torques=True``.
 
     Raises
     ------
     InvalidParameterError
         ``n`` negative or not an integer, a bad seed, a robot that is not a
-        DHRobot, or a prismatic joint without limits.
+        DHRobot, a prismatic joint without limits, masses without
+        ``torques=True``, or invalid obstacles.
+    ShapeError, NonFiniteError
+        Masses of the wrong length or non-finite.
     """
     robot = _check_robot(robot, "robot")
     if isinstance(n, (bool, np.bool_)):
@@ -707,22 +861,36 @@ def uniform(
         raise InvalidParameterError(
             f"joint {int(unbounded[0]) + 1} has no finite limits; give qlim to sample it uniformly"
         )
+    torques, masses, shapes = _check_extras(robot, torques, masses, obstacles)
     rng = np.random.default_rng(seed)
     columns, groups, units = _layout(robot, degrees)
+    width = len(columns)
+    if torques:
+        _add_torque_layout(robot, columns, groups, units)
     data = np.empty((n, len(columns)))
     span = high - low
+    rows = 0  # rows written so far (fewer than drawn when obstacles remove some)
     for start in range(0, n, _UNIFORM_BLOCK):
         stop = min(start + _UNIFORM_BLOCK, n)
         q = rng.random((stop - start, robot.dof))
         q *= span
         q += low
-        _fill(robot, q, data[start:stop], degrees)
+        if shapes:
+            q = q[~collides(robot, q, shapes)]
+        out = data[rows : rows + q.shape[0]]
+        _fill(robot, q, out[:, :width], degrees)
+        if torques:
+            out[:, width:] = robot.gravity_torques(q, masses)
+        rows += q.shape[0]
+    if rows < n:
+        data = data[:rows].copy()
     meta = {
         "generator": "uniform",
         "seed": seed,
         "degrees": bool(degrees),
         "parameters": {"n": n, "qlim": robot.qlim.tolist()},
-        "rows": n,
+        "rows": rows,
         **_robot_meta(robot),
+        **_extras_meta(robot, torques, masses, shapes, n - rows),
     }
     return Dataset(data, columns, groups, units, meta)

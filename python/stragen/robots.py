@@ -746,6 +746,263 @@ class DHRobot:
                 break
         return {k: out[k] for k in names}
 
+    # -------------------------------------------------- skeleton and statics
+
+    @property
+    def default_gravity(self) -> FloatArray:
+        """Unit direction of gravity used when none is given, ``(3,)``.
+
+        ``(0, -1, 0)`` for a planar robot (:attr:`axes` ``"xy"``: the arm
+        moves in a vertical plane, as the two-link arm does), ``(0, 0, -1)``
+        otherwise (the PUMA stands on the x-y plane).
+        """
+        return np.array([0.0, -1.0, 0.0]) if self._axes == "xy" else np.array([0.0, 0.0, -1.0])
+
+    def _standard_form(self) -> DHRobot:
+        """:meth:`to_standard`, computed once and cached."""
+        std = self.__dict__.get("_standard_cache")
+        if std is None:
+            std = self.to_standard()
+            self.__dict__["_standard_cache"] = std
+        return std
+
+    def _skeleton_block(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Skeleton points ``(dof + 1, 3, n)`` and joint axes ``(dof, 3, n)``
+        of a validated block, from the standard-DH form of the robot.
+
+        ``points[k]`` is the origin of standard frame ``k`` for ``k < dof``
+        and ``points[dof]`` the tool point; ``axes[k]`` is the z axis of
+        standard frame ``k``, the axis of joint ``k + 1``, which passes
+        through ``points[k]``.
+        """
+        std = self._standard_form()
+        dof = self.dof
+        n = q.shape[0]
+        points = np.empty((dof + 1, 3, n))
+        axes = np.empty((dof, 3, n))
+        for k, pose in enumerate(std._walk(q)):
+            if k < dof:
+                points[k] = pose[3]
+                axes[k] = pose[2]
+        std._apply_tool(pose)
+        points[dof] = pose[3]
+        return points, axes
+
+    def skeleton(self, q: ArrayLike) -> FloatArray:
+        """Points of the arm's skeleton, base to tool: the links as segments.
+
+        The skeleton is read from the standard-DH form of the robot
+        (:meth:`to_standard`, so both conventions give the same skeleton):
+        ``o_0, o_1, ..., o_{dof-1}, t``, where ``o_k`` is the origin of
+        standard frame ``k`` (it lies on the axis of joint ``k + 1``) and
+        ``t`` is the tool point, the origin of the effector frame
+        (``fk(q)[..., :3, 3]``; it equals ``o_dof`` when the tool is the
+        identity). Link ``i`` (1-based) is the segment from point ``i - 1``
+        to point ``i``: the common normal ``a_i`` and offset ``d_i`` between
+        the axes of joints ``i`` and ``i + 1``; the last link runs to the
+        tool point. A link with ``a_i = d_i = 0`` (the PUMA's wrist links)
+        has zero length: both its points coincide.
+
+        For the presets every landmark lies on the skeleton: the two-link
+        arm's points are base, elbow, effector; the thesis PUMA's are base,
+        shoulder ``(0, 0, d1)``, elbow (twice), wrist (four times).
+
+        Parameters
+        ----------
+        q : (N, dof) or (dof,) array_like
+            Joint variables.
+
+        Returns
+        -------
+        ndarray, (N, dof + 1, 3) or (dof + 1, 3)
+            World positions of the skeleton points.
+
+        Raises
+        ------
+        ShapeError, NonFiniteError, InvalidParameterError
+            As :meth:`fk`.
+        """
+        arr, single = self._check_q(q)
+        out = np.empty((arr.shape[0], self.dof + 1, 3))
+        for rows in self._blocks(arr.shape[0]):
+            points, _ = self._skeleton_block(arr[rows])
+            out[rows] = points.transpose(2, 0, 1)
+        return out[0] if single else out
+
+    def link_midpoints(self, q: ArrayLike) -> FloatArray:
+        """Midpoints of the links of :meth:`skeleton`: where the point masses
+        of :meth:`gravity_torques` sit.
+
+        Parameters
+        ----------
+        q : (N, dof) or (dof,) array_like
+            Joint variables.
+
+        Returns
+        -------
+        ndarray, (N, dof, 3) or (dof, 3)
+            ``(skeleton[:, i] + skeleton[:, i + 1]) / 2`` for each link; the
+            frame origin itself for a zero-length link.
+
+        Raises
+        ------
+        ShapeError, NonFiniteError, InvalidParameterError
+            As :meth:`fk`.
+        """
+        points = self.skeleton(q)
+        return 0.5 * (points[..., :-1, :] + points[..., 1:, :])
+
+    def _statics(self, masses: ArrayLike | None, g: Any, gravity: ArrayLike | None) -> tuple[FloatArray, FloatArray]:
+        """Validated masses ``(dof,)`` and the gravity acceleration vector ``(3,)``."""
+        if masses is None:
+            m = np.ones(self.dof)
+        else:
+            try:
+                m = np.array(masses, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise InvalidParameterError("masses must be a numeric sequence, one mass per link") from None
+            if m.shape != (self.dof,):
+                raise ShapeError(
+                    f"masses must have one value per link, shape ({self.dof},), got {np.shape(masses)}"
+                )
+            if not np.all(np.isfinite(m)):
+                raise NonFiniteError(f"masses must be finite, got {m.tolist()}")
+            if np.any(m < 0):
+                raise InvalidParameterError(f"masses must be >= 0, got {m.tolist()}")
+        g = _finite_float(g, "g")
+        if g < 0:
+            raise InvalidParameterError(f"g must be >= 0 (give the direction in gravity), got {g}")
+        if gravity is None:
+            direction = self.default_gravity
+        else:
+            try:
+                direction = np.array(gravity, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise InvalidParameterError("gravity must be a numeric 3-vector") from None
+            if direction.shape != (3,):
+                raise ShapeError(f"gravity must be a 3-vector, got shape {direction.shape}")
+            if not np.all(np.isfinite(direction)):
+                raise NonFiniteError(f"gravity must be finite, got {direction.tolist()}")
+            norm = float(np.linalg.norm(direction))
+            if norm == 0.0:
+                raise InvalidParameterError("gravity must be a non-zero direction, got (0, 0, 0)")
+            direction = direction / norm
+        return m, g * direction
+
+    def potential_energy(
+        self,
+        q: ArrayLike,
+        masses: ArrayLike | None = None,
+        g: float = 9.81,
+        gravity: ArrayLike | None = None,
+    ) -> FloatArray:
+        """Gravitational potential energy of the link masses,
+        ``V(q) = -sum_j m_j g_vec . p_j(q)``.
+
+        ``p_j`` are the :meth:`link_midpoints`; ``g_vec`` is ``g`` times the
+        unit vector along ``gravity``. :meth:`gravity_torques` is ``dV/dq``.
+        Parameters and errors as :meth:`gravity_torques`.
+
+        Returns
+        -------
+        ndarray, (N,) or numpy.float64
+            In ``mass unit * g unit * length unit`` (J for kg, m/s^2 and m).
+        """
+        arr, single = self._check_q(q)
+        m, gvec = self._statics(masses, g, gravity)
+        out = np.empty(arr.shape[0])
+        for rows in self._blocks(arr.shape[0]):
+            points, _ = self._skeleton_block(arr[rows])
+            mid = 0.5 * (points[:-1] + points[1:])  # (dof, 3, n)
+            out[rows] = -np.einsum("j,k,jkn->n", m, gvec, mid)
+        return out[0] if single else out
+
+    def gravity_torques(
+        self,
+        q: ArrayLike,
+        masses: ArrayLike | None = None,
+        g: float = 9.81,
+        gravity: ArrayLike | None = None,
+    ) -> FloatArray:
+        """Static joint torques (forces) that hold the arm still against gravity.
+
+        Each link ``j`` is a point mass ``m_j`` at its midpoint
+        (:meth:`link_midpoints`: halfway between consecutive points of
+        :meth:`skeleton`, i.e. between the origins of standard frames
+        ``j - 1`` and ``j``, the last link ending at the tool point; a
+        zero-length link's mass sits at its frame origin). The result is
+        the gravity vector ``G(q) = dV/dq = -J^T F`` of the equations of
+        motion, with ``F_j = m_j g_vec`` and ``V`` of
+        :meth:`potential_energy`: the torque the motors must apply. For a
+        revolute joint ``i`` with axis ``z_{i-1}`` through ``o_{i-1}``
+        (standard frames),
+        ``tau_i = -z_{i-1} . sum_{j >= i} (p_j - o_{i-1}) x (m_j g_vec)``;
+        for a prismatic joint ``tau_i = -z_{i-1} . sum_{j >= i} w_j m_j
+        g_vec`` with ``w_j = 1`` for the links beyond joint ``i`` and
+        ``w_i = 1/2`` for link ``i`` itself (its segment stretches with the
+        joint, so its midpoint moves at half the rate).
+
+        Both conventions give the same torques (the skeleton is taken from
+        the standard form); the base transform is applied, gravity is in the
+        world frame.
+
+        Parameters
+        ----------
+        q : (N, dof) or (dof,) array_like
+            Joint variables (radians for revolute joints).
+        masses : (dof,) array_like, optional
+            Link masses (``>= 0``); 1 for every link by default.
+        g : float, default 9.81
+            Magnitude of the gravitational acceleration (``>= 0``).
+        gravity : (3,) array_like, optional
+            Direction of gravity in the world frame (normalised here; its
+            length is ignored). :attr:`default_gravity` by default: ``-y``
+            for a planar arm, ``-z`` otherwise.
+
+        Returns
+        -------
+        ndarray, (N, dof) or (dof,)
+            Joint torques in ``mass unit * g unit * length unit`` (N·m for
+            kg, m/s^2 and a robot in metres; N·cm for the thesis robots,
+            whose lengths are in cm); prismatic joints get forces (N).
+
+        Raises
+        ------
+        ShapeError
+            ``q``, ``masses`` or ``gravity`` of the wrong shape.
+        NonFiniteError
+            Non-finite ``q``, ``masses`` or ``gravity``.
+        InvalidParameterError
+            Negative masses, a negative or non-finite ``g``, a zero
+            ``gravity`` direction, or non-numeric input.
+
+        Examples
+        --------
+        >>> from stragen.robots import TwoLink
+        >>> TwoLink(a1=2.0, a2=1.5).gravity_torques([0.0, 0.0], g=1.0)
+        array([3.75, 0.75])
+        """
+        arr, single = self._check_q(q)
+        m, gvec = self._statics(masses, g, gravity)
+        dof = self.dof
+        revolute = [j == "revolute" for j in self.joint_types]
+        beyond = np.cumsum(m[::-1])[::-1]  # M_i = sum_{j >= i} m_j
+        out = np.empty((arr.shape[0], dof))
+        for rows in self._blocks(arr.shape[0]):
+            points, axes = self._skeleton_block(arr[rows])
+            mid = 0.5 * (points[:-1] + points[1:])  # (dof, 3, n)
+            moment = np.cumsum((m[:, None, None] * mid)[::-1], axis=0)[::-1]  # S_i = sum m_j p_j
+            for i in range(dof):
+                z = axes[i]
+                if revolute[i]:
+                    r = moment[i] - beyond[i] * points[i]
+                    torque = np.cross(r, gvec[:, None], axis=0)
+                    out[rows, i] = -np.einsum("kn,kn->n", z, torque)
+                else:
+                    out[rows, i] = -(beyond[i] - 0.5 * m[i]) * (gvec @ z)
+        out += 0.0  # -0.0 -> 0.0
+        return out[0] if single else out
+
     # ------------------------------------------------------ conventions
 
     def _converted(

@@ -1,0 +1,669 @@
+"""Workspace obstacles and collision checks of a robot's links against them.
+
+Four shapes, all closed sets (touching counts as a hit):
+
+* :class:`Sphere` ``(center, radius)`` and :class:`Box` ``(lo, hi)``
+  (axis-aligned) in 3-D: they act on the x, y, z of any robot;
+* :class:`Disc` ``(center, radius)`` and :class:`Rectangle` ``(lo, hi)``
+  (axis-aligned) in the plane: they act on the x, y of a planar robot
+  (:attr:`stragen.robots.DHRobot.axes` ``"xy"``, such as
+  :class:`stragen.robots.TwoLink`). Using one with a 3-D robot raises
+  :class:`~stragen.exceptions.InvalidParameterError`: use a :class:`Sphere`
+  or a tall :class:`Box` instead (a 2-D shape is not silently extruded).
+
+Every shape has vectorised :meth:`~Obstacle.distance` (signed distance from
+points: negative inside), :meth:`~Obstacle.contains`,
+:meth:`~Obstacle.segment_distance` (exact distance between segments and the
+shape, 0 when they meet) and :meth:`~Obstacle.segment_hits` (exact
+segment-shape intersection: closest point of the segment for balls, the slab
+method for boxes; with a link ``radius > 0``, the exact segment distance
+``<= radius``).
+
+The links of an arm are the segments of :meth:`stragen.robots.DHRobot.skeleton`
+(base, origins of the standard-DH frames, tool point; consecutive equal
+points, such as the PUMA's wrist, are skipped). :func:`collides` says which
+configurations put a link on an obstacle; :func:`path_collisions` does the
+same along a densified joint-space trajectory. Shapes describe themselves as
+JSON-ready dicts (:meth:`~Obstacle.to_dict`, :func:`from_dict`), which is how
+datasets record them in their ``meta``.
+
+Nothing loops over points or configurations in Python; loops run over
+obstacles and links.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+import numpy.typing as npt
+
+from stragen.exceptions import EmptyDataError, InvalidParameterError, NonFiniteError, ShapeError
+from stragen.robots import DHRobot
+
+__all__ = [
+    "Obstacle",
+    "Sphere",
+    "Box",
+    "Disc",
+    "Rectangle",
+    "collides",
+    "path_collisions",
+    "from_dict",
+]
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+
+_BLOCK = 8192
+"""Configurations per block in :func:`collides` (bounds the working memory)."""
+
+
+# -------------------------------------------------------------- validation
+
+
+def _vector(value: Any, dim: int, what: str) -> tuple[float, ...]:
+    """``value`` as a tuple of ``dim`` finite floats, or a ValueError naming ``what``."""
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{what} must be {dim} numbers, got {value!r}") from None
+    if arr.shape != (dim,):
+        raise ShapeError(f"{what} must have {dim} coordinates, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise NonFiniteError(f"{what} must be finite, got {arr.tolist()}")
+    return tuple(float(v) for v in arr)
+
+
+def _number(value: Any, what: str) -> float:
+    """``value`` as a finite float, or an :class:`InvalidParameterError` naming ``what``."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InvalidParameterError(f"{what} must be a real number, got {value!r}")
+    out = float(value)
+    if not math.isfinite(out):
+        raise InvalidParameterError(f"{what} must be finite, got {out}")
+    return out
+
+
+def _link_radius(radius: Any) -> float:
+    radius = _number(radius, "radius")
+    if radius < 0:
+        raise InvalidParameterError(f"radius (of the links) must be >= 0, got {radius}")
+    return radius
+
+
+def _points(points: Any, dim: int, what: str) -> tuple[FloatArray, bool]:
+    """Validated ``(N, dim)`` points and whether a single ``(dim,)`` point was given."""
+    try:
+        arr = np.asarray(points, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{what} must be a numeric (N, {dim}) array") from None
+    single = arr.ndim == 1
+    if single:
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != dim:
+        raise ShapeError(f"{what} must have shape (N, {dim}) or ({dim},), got {np.shape(points)}")
+    if not np.all(np.isfinite(arr)):
+        row = int(np.argwhere(~np.isfinite(arr))[0, 0])
+        raise NonFiniteError(f"{what} holds a non-finite value at row {row}")
+    return arr, single
+
+
+def _segments(p0: Any, p1: Any, dim: int) -> tuple[FloatArray, FloatArray, bool]:
+    a, single_a = _points(p0, dim, "p0")
+    b, single_b = _points(p1, dim, "p1")
+    if a.shape != b.shape:
+        raise ShapeError(f"p0 and p1 must have the same shape, got {np.shape(p0)} and {np.shape(p1)}")
+    return a, b, single_a and single_b
+
+
+def _out(values: npt.NDArray[Any], single: bool) -> Any:
+    return values[0] if single else values
+
+
+# ------------------------------------------------------------------ shapes
+
+
+class Obstacle:
+    """Base class of the obstacle shapes (not instantiated directly).
+
+    Attributes
+    ----------
+    dim : int
+        2 for a planar shape, 3 for a spatial one.
+    kind : str
+        The shape's name in :meth:`to_dict` (``"sphere"``, ``"box"``,
+        ``"disc"``, ``"rectangle"``).
+    """
+
+    dim: ClassVar[int]
+    kind: ClassVar[str]
+
+    def distance(self, points: npt.ArrayLike) -> Any:
+        """Signed Euclidean distance from points to the shape.
+
+        Parameters
+        ----------
+        points : (N, dim) or (dim,) array_like
+
+        Returns
+        -------
+        ndarray, (N,) or numpy.float64
+            Distance to the surface: positive outside, negative inside, 0 on
+            the boundary.
+
+        Raises
+        ------
+        ShapeError, NonFiniteError, InvalidParameterError
+            Points of the wrong shape, non-finite or not numeric.
+        """
+        arr, single = _points(points, self.dim, "points")
+        return _out(self._distance(arr), single)
+
+    def contains(self, points: npt.ArrayLike) -> Any:
+        """Whether points lie in the (closed) shape.
+
+        Parameters
+        ----------
+        points : (N, dim) or (dim,) array_like
+
+        Returns
+        -------
+        ndarray of bool, (N,) or numpy.bool_
+
+        Raises
+        ------
+        ShapeError, NonFiniteError, InvalidParameterError
+            As :meth:`distance`.
+        """
+        arr, single = _points(points, self.dim, "points")
+        return _out(self._contains(arr), single)
+
+    def segment_distance(self, p0: npt.ArrayLike, p1: npt.ArrayLike) -> Any:
+        """Exact Euclidean distance between segments and the shape.
+
+        Parameters
+        ----------
+        p0, p1 : (N, dim) or (dim,) array_like
+            The segments' end points (``p0 == p1`` is a point).
+
+        Returns
+        -------
+        ndarray, (N,) or numpy.float64
+            ``min |x - y|`` over x on the segment and y in the shape: 0 when
+            they meet.
+
+        Raises
+        ------
+        ShapeError, NonFiniteError, InvalidParameterError
+            End points of the wrong or of different shapes, non-finite or
+            not numeric.
+        """
+        a, b, single = _segments(p0, p1, self.dim)
+        return _out(np.sqrt(self._segment_distance2(a, b)), single)
+
+    def segment_hits(self, p0: npt.ArrayLike, p1: npt.ArrayLike, radius: float = 0.0) -> Any:
+        """Whether segments (of thickness ``2 * radius``) meet the shape.
+
+        Parameters
+        ----------
+        p0, p1 : (N, dim) or (dim,) array_like
+            The segments' end points.
+        radius : float, default 0.0
+            Radius of the segments (``>= 0``): a hit is a segment within
+            ``radius`` of the shape. 0 is the exact intersection test
+            (closest point for balls, slab method for boxes).
+
+        Returns
+        -------
+        ndarray of bool, (N,) or numpy.bool_
+            True where the segment touches or crosses the shape.
+
+        Raises
+        ------
+        ShapeError, NonFiniteError, InvalidParameterError
+            As :meth:`segment_distance`; a negative or non-finite radius.
+        """
+        radius = _link_radius(radius)
+        a, b, single = _segments(p0, p1, self.dim)
+        return _out(self._segment_hits(a, b, radius), single)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready description; :func:`from_dict` rebuilds the shape."""
+        raise NotImplementedError
+
+    # Implemented by the two families below, on validated arrays.
+    def _distance(self, p: FloatArray) -> FloatArray:
+        raise NotImplementedError
+
+    def _contains(self, p: FloatArray) -> BoolArray:
+        raise NotImplementedError
+
+    def _segment_distance2(self, p0: FloatArray, p1: FloatArray) -> FloatArray:
+        raise NotImplementedError
+
+    def _segment_hits(self, p0: FloatArray, p1: FloatArray, radius: float) -> BoolArray:
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class _Ball(Obstacle):
+    """A closed ball: the points within ``radius`` of ``center``."""
+
+    center: tuple[float, ...]
+    radius: float
+
+    def __post_init__(self) -> None:
+        name = type(self).__name__
+        object.__setattr__(self, "center", _vector(self.center, self.dim, f"{name} center"))
+        radius = _number(self.radius, f"{name} radius")
+        if radius <= 0:
+            raise InvalidParameterError(f"{name} radius must be positive, got {radius}")
+        object.__setattr__(self, "radius", radius)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": self.kind, "center": list(self.center), "radius": self.radius}
+
+    def _distance(self, p: FloatArray) -> FloatArray:
+        return np.sqrt(np.sum((p - np.array(self.center)) ** 2, axis=1)) - self.radius
+
+    def _contains(self, p: FloatArray) -> BoolArray:
+        return np.sum((p - np.array(self.center)) ** 2, axis=1) <= self.radius**2
+
+    def _closest2(self, p0: FloatArray, p1: FloatArray) -> FloatArray:
+        """Squared distance from the centre to the closest point of each segment."""
+        c = np.array(self.center)
+        d = p1 - p0
+        dd = np.sum(d * d, axis=1)
+        proj = np.sum((c - p0) * d, axis=1)
+        t = np.divide(proj, dd, out=np.zeros_like(dd), where=dd > 0)
+        np.clip(t, 0.0, 1.0, out=t)
+        x = p0 + t[:, None] * d
+        return np.sum((x - c) ** 2, axis=1)
+
+    def _segment_distance2(self, p0: FloatArray, p1: FloatArray) -> FloatArray:
+        gap = np.maximum(np.sqrt(self._closest2(p0, p1)) - self.radius, 0.0)
+        return gap * gap
+
+    def _segment_hits(self, p0: FloatArray, p1: FloatArray, radius: float) -> BoolArray:
+        return self._closest2(p0, p1) <= (self.radius + radius) ** 2
+
+
+@dataclass(frozen=True)
+class _AxisBox(Obstacle):
+    """A closed axis-aligned box ``lo <= x <= hi`` (coordinate-wise)."""
+
+    lo: tuple[float, ...]
+    hi: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        name = type(self).__name__
+        lo = _vector(self.lo, self.dim, f"{name} lo")
+        hi = _vector(self.hi, self.dim, f"{name} hi")
+        bad = [k for k in range(self.dim) if lo[k] > hi[k]]
+        if bad:
+            k = bad[0]
+            raise InvalidParameterError(
+                f"{name} needs lo <= hi on every axis; axis {'xyz'[k]} has lo={lo[k]} > hi={hi[k]}"
+            )
+        object.__setattr__(self, "lo", lo)
+        object.__setattr__(self, "hi", hi)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": self.kind, "lo": list(self.lo), "hi": list(self.hi)}
+
+    def _distance(self, p: FloatArray) -> FloatArray:
+        lo, hi = np.array(self.lo), np.array(self.hi)
+        excess = np.maximum(lo - p, p - hi)  # per axis: > 0 outside that slab
+        outside = np.sqrt(np.sum(np.maximum(excess, 0.0) ** 2, axis=1))
+        inside = np.minimum(np.max(excess, axis=1), 0.0)
+        return outside + inside
+
+    def _contains(self, p: FloatArray) -> BoolArray:
+        return np.all((p >= np.array(self.lo)) & (p <= np.array(self.hi)), axis=1)
+
+    def _segment_hits(self, p0: FloatArray, p1: FloatArray, radius: float) -> BoolArray:
+        if radius > 0:
+            return self._segment_distance2(p0, p1) <= radius * radius
+        # Slab method: clip the parameter interval [0, 1] by each axis's slab.
+        lo, hi = np.array(self.lo), np.array(self.hi)
+        d = p1 - p0
+        moving = d != 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ta = (lo - p0) / d
+            tb = (hi - p0) / d
+        inside = (p0 >= lo) & (p0 <= hi)
+        # An axis the segment does not move along keeps all of [0, 1] when the
+        # segment lies in the slab, none of it otherwise.
+        t_near = np.where(moving, np.minimum(ta, tb), np.where(inside, -np.inf, np.inf))
+        t_far = np.where(moving, np.maximum(ta, tb), np.where(inside, np.inf, -np.inf))
+        start = np.maximum(np.max(t_near, axis=1), 0.0)
+        stop = np.minimum(np.min(t_far, axis=1), 1.0)
+        return start <= stop
+
+    def _segment_distance2(self, p0: FloatArray, p1: FloatArray) -> FloatArray:
+        """Exact squared distance, minimising a convex piecewise quadratic.
+
+        Along ``x(t) = p0 + t d``, the squared distance to the box is
+        ``sum_k e_k(t)^2`` with ``e_k = max(lo_k - x_k, 0, x_k - hi_k)``: a
+        convex function of ``t``, quadratic between the (at most ``2 dim``)
+        parameters where ``x_k`` crosses ``lo_k`` or ``hi_k``. On each piece
+        the active axes (below ``lo`` or above ``hi``) are fixed, so its
+        minimum over the piece is the clipped stationary point of that
+        quadratic; the smallest of these is the minimum over ``[0, 1]``.
+        """
+        lo, hi = np.array(self.lo), np.array(self.hi)
+        n = p0.shape[0]
+        d = p1 - p0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            crossings = np.concatenate([(lo - p0) / d, (hi - p0) / d], axis=1)
+        crossings[~np.isfinite(crossings)] = 0.0
+        np.clip(crossings, 0.0, 1.0, out=crossings)
+        breaks = np.concatenate([np.zeros((n, 1)), crossings, np.ones((n, 1))], axis=1)
+        breaks.sort(axis=1)
+        a, b = breaks[:, :-1], breaks[:, 1:]  # (n, pieces)
+        mid = 0.5 * (a + b)
+        x = p0[:, None, :] + mid[:, :, None] * d[:, None, :]  # (n, pieces, dim)
+        below = x < lo
+        above = x > hi
+        bound = np.where(below, lo, hi)
+        active = below | above
+        dk = np.broadcast_to(d[:, None, :], x.shape)
+        num = np.sum(np.where(active, dk * (bound - p0[:, None, :]), 0.0), axis=2)
+        den = np.sum(np.where(active, dk * dk, 0.0), axis=2)
+        t = np.divide(num, den, out=mid.copy(), where=den > 0)
+        t = np.clip(t, a, b)
+        x = p0[:, None, :] + t[:, :, None] * d[:, None, :]
+        excess = np.maximum(np.maximum(lo - x, x - hi), 0.0)
+        result: FloatArray = np.min(np.sum(excess * excess, axis=2), axis=1)
+        return result
+
+
+@dataclass(frozen=True)
+class Sphere(_Ball):
+    """A solid sphere in 3-D.
+
+    Parameters
+    ----------
+    center : (3,) array_like
+        Centre (robot length unit).
+    radius : float
+        Radius, ``> 0``.
+
+    Raises
+    ------
+    ShapeError, NonFiniteError, InvalidParameterError
+        A centre without 3 finite coordinates; a radius that is not a
+        positive finite number.
+
+    Examples
+    --------
+    >>> from stragen.obstacles import Sphere
+    >>> Sphere((0, 0, 0), 1.0).segment_hits([[-1, 1, 0]], [[1, 1, 0]])
+    array([ True])
+    """
+
+    dim: ClassVar[int] = 3
+    kind: ClassVar[str] = "sphere"
+
+
+@dataclass(frozen=True)
+class Disc(_Ball):
+    """A solid disc in the x-y plane (for planar robots).
+
+    Parameters
+    ----------
+    center : (2,) array_like
+        Centre (robot length unit).
+    radius : float
+        Radius, ``> 0``.
+
+    Raises
+    ------
+    ShapeError, NonFiniteError, InvalidParameterError
+        As :class:`Sphere`, with 2 coordinates.
+    """
+
+    dim: ClassVar[int] = 2
+    kind: ClassVar[str] = "disc"
+
+
+@dataclass(frozen=True)
+class Box(_AxisBox):
+    """A solid axis-aligned box in 3-D, ``lo <= x <= hi``.
+
+    Parameters
+    ----------
+    lo, hi : (3,) array_like
+        Opposite corners, ``lo <= hi`` on every axis (equality gives a flat
+        box).
+
+    Raises
+    ------
+    ShapeError, NonFiniteError
+        Corners without 3 finite coordinates.
+    InvalidParameterError
+        ``lo > hi`` on some axis, or non-numeric corners.
+    """
+
+    dim: ClassVar[int] = 3
+    kind: ClassVar[str] = "box"
+
+
+@dataclass(frozen=True)
+class Rectangle(_AxisBox):
+    """A solid axis-aligned rectangle in the x-y plane (for planar robots).
+
+    Parameters
+    ----------
+    lo, hi : (2,) array_like
+        Opposite corners, ``lo <= hi`` on both axes.
+
+    Raises
+    ------
+    ShapeError, NonFiniteError, InvalidParameterError
+        As :class:`Box`, with 2 coordinates.
+    """
+
+    dim: ClassVar[int] = 2
+    kind: ClassVar[str] = "rectangle"
+
+
+_KINDS: dict[str, type[Obstacle]] = {"sphere": Sphere, "disc": Disc, "box": Box, "rectangle": Rectangle}
+
+
+def from_dict(description: Mapping[str, Any]) -> Obstacle:
+    """The shape described by :meth:`Obstacle.to_dict` (e.g. from a dataset's
+    ``meta["obstacles"]``).
+
+    Parameters
+    ----------
+    description : mapping
+        ``{"type": "sphere" | "disc", "center": [...], "radius": r}`` or
+        ``{"type": "box" | "rectangle", "lo": [...], "hi": [...]}``.
+
+    Returns
+    -------
+    Obstacle
+
+    Raises
+    ------
+    InvalidParameterError
+        Not a mapping, an unknown type, missing or extra fields, or invalid
+        values.
+    """
+    if not isinstance(description, Mapping):
+        raise InvalidParameterError(f"an obstacle description must be a mapping, got {description!r}")
+    fields = dict(description)
+    kind = fields.pop("type", None)
+    if kind not in _KINDS:
+        raise InvalidParameterError(f"obstacle type must be one of {sorted(_KINDS)}, got {kind!r}")
+    cls = _KINDS[kind]
+    expected = {"center", "radius"} if issubclass(cls, _Ball) else {"lo", "hi"}
+    if set(fields) != expected:
+        raise InvalidParameterError(
+            f"a {kind} obstacle needs exactly the fields {sorted(expected)}, got {sorted(fields)}"
+        )
+    return cls(**fields)
+
+
+# -------------------------------------------------------------- collisions
+
+
+def _as_obstacles(obstacles: Obstacle | Iterable[Obstacle], robot: DHRobot) -> tuple[Obstacle, ...]:
+    """Validated obstacles for ``robot``: a tuple of shapes of a usable dimension."""
+    if isinstance(obstacles, Obstacle):
+        items: tuple[Any, ...] = (obstacles,)
+    elif isinstance(obstacles, (str, bytes, Mapping)) or not isinstance(obstacles, Iterable):
+        raise InvalidParameterError(
+            f"obstacles must be an Obstacle or a sequence of them, got {type(obstacles).__name__}"
+        )
+    else:
+        items = tuple(obstacles)
+    for k, item in enumerate(items):
+        if not isinstance(item, Obstacle) or type(item) in (Obstacle, _Ball, _AxisBox):
+            raise InvalidParameterError(
+                f"obstacles[{k}] must be a Sphere, Box, Disc or Rectangle, got {item!r}"
+            )
+        if item.dim == 2 and robot.axes != "xy":
+            raise InvalidParameterError(
+                f"obstacles[{k}] is a 2-D {type(item).__name__}, which applies to planar robots "
+                f"(axes 'xy') only; {robot.name!r} is 3-D: use a Sphere or a Box"
+            )
+    return items
+
+
+def _check_robot(robot: Any) -> DHRobot:
+    if not isinstance(robot, DHRobot):
+        raise InvalidParameterError(f"robot must be a stragen.robots.DHRobot, got {type(robot).__name__}")
+    return robot
+
+
+def collides(
+    robot: DHRobot,
+    q: npt.ArrayLike,
+    obstacles: Obstacle | Iterable[Obstacle],
+    radius: float = 0.0,
+) -> Any:
+    """Which configurations put a link of the arm on an obstacle.
+
+    The links are the segments between consecutive points of
+    :meth:`stragen.robots.DHRobot.skeleton` (base, standard-DH frame
+    origins, tool point: for the two-link arm base-elbow and elbow-effector;
+    for the PUMA base-shoulder, shoulder-elbow, elbow-wrist), skipping the
+    zero-length ones. 3-D shapes see the points' x, y, z; 2-D shapes their
+    x, y (planar robots only).
+
+    Parameters
+    ----------
+    robot : DHRobot
+        The arm.
+    q : (N, dof) or (dof,) array_like
+        Joint variables (radians for revolute joints).
+    obstacles : Obstacle or iterable of Obstacle
+        The shapes; none gives all False.
+    radius : float, default 0.0
+        Radius of the links (``>= 0``): a link collides when it comes within
+        ``radius`` of an obstacle.
+
+    Returns
+    -------
+    ndarray of bool, (N,) or numpy.bool_
+        True where some link touches some obstacle (touching counts).
+
+    Raises
+    ------
+    InvalidParameterError
+        A robot that is not a DHRobot, obstacles that are not shapes, a 2-D
+        shape with a 3-D robot, a negative or non-finite radius.
+    ShapeError, NonFiniteError
+        ``q`` of the wrong shape or non-finite.
+
+    Examples
+    --------
+    >>> from stragen.obstacles import Disc, collides
+    >>> from stragen.robots import TwoLink
+    >>> collides(TwoLink(), [[0.0, 0.0], [1.5707963, 0.0]], [Disc((3.0, 0.0), 0.5)])
+    array([ True, False])
+    """
+    robot = _check_robot(robot)
+    shapes = _as_obstacles(obstacles, robot)
+    radius = _link_radius(radius)
+    arr, single = robot._check_q(q)
+    n = arr.shape[0]
+    hit = np.zeros(n, dtype=bool)
+    if shapes:
+        for start in range(0, n, _BLOCK):
+            rows = slice(start, min(start + _BLOCK, n))
+            hit[rows] = _block_collides(robot.skeleton(arr[rows]), shapes, radius)
+    return _out(hit, single)
+
+
+def _block_collides(points: FloatArray, shapes: tuple[Obstacle, ...], radius: float) -> BoolArray:
+    """Collisions of ``(n, dof + 1, 3)`` skeletons with the shapes."""
+    n = points.shape[0]
+    distinct = np.any(points[:, 1:] != points[:, :-1], axis=(0, 2))
+    if not distinct.any():
+        distinct[0] = True  # every point coincides: one point stands for the arm
+    links = np.flatnonzero(distinct)
+    p0 = points[:, links].reshape(-1, 3)
+    p1 = points[:, links + 1].reshape(-1, 3)
+    hit = np.zeros(n, dtype=bool)
+    for shape in shapes:
+        k = shape.dim
+        hits = shape._segment_hits(p0[:, :k], p1[:, :k], radius)
+        hit |= hits.reshape(n, links.size).any(axis=1)
+    return hit
+
+
+def path_collisions(
+    robot: DHRobot,
+    q_path: npt.ArrayLike,
+    obstacles: Obstacle | Iterable[Obstacle],
+    radius: float = 0.0,
+) -> BoolArray:
+    """Collisions along a joint-space trajectory, one flag per configuration.
+
+    The trajectory is checked at its configurations only: densify it first
+    (steps small enough that no link sweeps over an obstacle between two
+    configurations); a trajectory is free when no flag is set.
+
+    Parameters
+    ----------
+    robot : DHRobot
+        The arm.
+    q_path : (K, dof) array_like
+        The configurations, in order (``K >= 1``).
+    obstacles : Obstacle or iterable of Obstacle
+        The shapes.
+    radius : float, default 0.0
+        Radius of the links (``>= 0``).
+
+    Returns
+    -------
+    ndarray of bool, (K,)
+        ``collides(robot, q_path, obstacles, radius)``.
+
+    Raises
+    ------
+    ShapeError
+        ``q_path`` not a 2-D ``(K, dof)`` array.
+    EmptyDataError
+        An empty trajectory.
+    InvalidParameterError, NonFiniteError
+        As :func:`collides`.
+    """
+    robot = _check_robot(robot)
+    try:
+        arr = np.asarray(q_path, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidParameterError("q_path must be a numeric (K, dof) array") from None
+    if arr.ndim != 2:
+        raise ShapeError(f"q_path must be a 2-D (K, {robot.dof}) array, got shape {np.shape(q_path)}")
+    if arr.shape[0] == 0:
+        raise EmptyDataError("q_path holds no configuration")
+    result: BoolArray = collides(robot, arr, obstacles, radius)
+    return result
