@@ -28,6 +28,12 @@ whose positions make the columns of the datasets (``elbow``, ``wrist``,
 ``effector``, see :mod:`stragen.datasets`). Converting a table between
 conventions (:meth:`DHRobot.to_modified`, :meth:`DHRobot.to_standard`)
 changes the frames but keeps every landmark and the effector pose.
+
+The arm's **skeleton** (:meth:`DHRobot.skeleton`: the origins of the
+standard-DH frames, then the tool point) gives its links as segments, the
+same in both conventions. Obstacle checks (:mod:`stragen.obstacles`) use
+these segments, and the static gravity torques
+(:meth:`DHRobot.gravity_torques`) put a point mass at each one's midpoint.
 """
 
 from __future__ import annotations
