@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from stragen import datasets, exceptions, models, robots
+from stragen import datasets, exceptions, models, obstacles, robots
 from stragen._core import __version__
 from stragen.datasets import Dataset
 from stragen.exceptions import StragenError
@@ -14,6 +14,7 @@ __all__ = [
     "datasets",
     "exceptions",
     "models",
+    "obstacles",
     "robots",
     "Dataset",
     "GNG",
