@@ -6,5 +6,6 @@
 
 pub mod error;
 pub mod index;
+pub mod plan;
 
 pub use error::{Result, StragenError};
