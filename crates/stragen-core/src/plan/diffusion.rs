@@ -11,21 +11,37 @@
 //!
 //! Energies shrink like `(degree + 1)^-hops`, so a plain `f64` underflows
 //! after some hundreds of hops. Each level therefore keeps its own scale:
-//! true energy = stored energy * 2^exp\[level\], and a level is rescaled by a
-//! power of two (which is exact) whenever its largest stored energy leaves
-//! [2^-64, 2^64]. Neighbours lie at most one level apart, so a sweep only
-//! needs the ratios of adjacent levels' scales. Because the scales are powers
-//! of two, every stored energy is exactly the plain computation's value times
-//! a power of two (as long as the plain one does not underflow): the naive
-//! twin [`energy_field_naive`] takes the very same walk.
+//! true energy = stored energy * 2^exp\[level\]. A new level starts with the
+//! scale of the level before it, and a level is rescaled by a power of two
+//! (which is exact) whenever its largest stored energy leaves
+//! [2^-256, 2^256]: short paths never rescale, long ones every hundred hops
+//! or so. Neighbours lie at most one level apart, so a sweep only needs the
+//! ratios of adjacent levels' scales, and levels whose neighbours share their
+//! scale (nearly all) sum their neighbours' energies directly. Because the
+//! scales are powers of two, every stored energy is exactly the plain
+//! computation's value times a power of two (as long as the plain one does
+//! not underflow): the naive twin [`energy_field_naive`] takes the very same
+//! walk.
+//!
+//! The reached nodes are renumbered by position, level by level, and each
+//! keeps the positions of its neighbours (padded to a fixed width), so a
+//! sweep reads nearly contiguous memory in loops of fixed length.
 
-use super::{leg_length, CsrGraph, DiffusionTrace, EnergyField, Path, Planner};
+use super::{leg_length, CsrGraph, DiffusionTrace, EnergyField, Mark, Path, Planner};
 use crate::{Result, StragenError};
 
 /// log10(2).
 const LOG10_2: f64 = std::f64::consts::LOG10_2;
+/// Neighbour lists are padded to a multiple of this many entries with
+/// [`SENTINEL`], so that the inner loop of a sweep has a fixed trip count for
+/// maps of degree up to 8 (no branch mispredicted per node). The padding adds
+/// zeros after the true neighbours, which leaves every sum unchanged.
+const WIDTH: usize = 8;
+/// The position whose energy is always 0.
+const SENTINEL: u32 = 0;
 /// A level is rescaled when its largest stored energy leaves [2^-LIMIT, 2^LIMIT].
-const LIMIT: i32 = 64;
+/// Adjacent levels' scales then differ by well under 2^1023.
+const LIMIT: i32 = 256;
 
 /// 2^k as an `f64`, saturating (0 below the subnormals, `f64::MAX` above).
 fn pow2(k: i32) -> f64 {
@@ -67,7 +83,7 @@ impl Planner {
         log10: &mut Vec<f64>,
     ) -> Result<usize> {
         let sweeps = self.diffuse(graph, from, to)?;
-        self.walk(graph, from, to, sweeps, leg, log10)?;
+        self.walk(from, to, sweeps, leg, log10)?;
         Ok(sweeps)
     }
 
@@ -88,10 +104,10 @@ impl Planner {
         let mut first_sweep = vec![None; n];
         let mut log10_energies = vec![f64::NEG_INFINITY; n];
         for (l, w) in self.level_start.windows(2).enumerate() {
-            for &v in &self.order[w[0]..w[1]] {
-                let v = v as usize;
+            for p in w[0]..w[1] {
+                let v = self.order[p] as usize;
                 first_sweep[v] = Some(l);
-                log10_energies[v] = self.log10_energy(v, l);
+                log10_energies[v] = self.log10_energy(p, l);
             }
         }
         Ok(EnergyField {
@@ -101,47 +117,62 @@ impl Planner {
         })
     }
 
-    /// log10 of the true energy of reached node `v` at level `l`.
-    fn log10_energy(&self, v: usize, l: usize) -> f64 {
-        self.e_old[v].log10() + f64::from(self.exp_old[l]) * LOG10_2
+    /// log10 of the true energy of the reached node at position `p`, level `l`.
+    fn log10_energy(&self, p: usize, l: usize) -> f64 {
+        self.e_old[p].log10() + f64::from(self.exp_old[l]) * LOG10_2
     }
 
     /// Sweeps from `target` until `start` is reached; returns the sweep
-    /// count. Afterwards `order`/`level_start` hold the levels, `e_old` and
-    /// `exp_old` the last sweep's energies.
+    /// count. Afterwards the reached nodes are numbered by position level by
+    /// level (`order`, `level_start`), each with its neighbour list, their
+    /// last sweep's energies in `e_old` and the levels' scales in `exp_old`.
     fn diffuse(&mut self, graph: &CsrGraph, start: usize, target: usize) -> Result<usize> {
-        let s = self.begin(graph.n_nodes());
-        let targets = graph.targets();
-        self.order.clear();
-        self.level_start.clear();
-        self.exp_old.clear();
-        self.exp_new.clear();
-        self.stamp[target] = s;
-        self.level[target] = 0;
-        self.e_old[target] = 1.0;
-        self.e_new[target] = 1.0;
-        self.order.push(target as u32);
-        self.level_start.extend([0, 1]);
-        self.exp_old.push(0);
-        self.exp_new.push(0);
+        let c = self.begin(graph.n_nodes());
+        let mu = graph.mu();
+        {
+            let Planner {
+                marks,
+                order,
+                mu_pos,
+                e_old,
+                e_new,
+                local_start,
+                local,
+                level_start,
+                exp_old,
+                exp_new,
+                ..
+            } = self;
+            order.clear();
+            mu_pos.clear();
+            e_old.clear();
+            e_new.clear();
+            local_start.clear();
+            level_start.clear();
+            local.clear();
+            exp_old.clear();
+            exp_new.clear();
+            // Position 0 is the sentinel that pads neighbour lists: energy 0.
+            order.extend([u32::MAX, target as u32]);
+            mu_pos.extend([0.0, mu[target]]);
+            e_old.extend([0.0, 1.0]);
+            e_new.extend([0.0, 1.0]);
+            marks[target] = Mark { stamp: c, pos: 1 };
+            level_start.extend([1, 2]);
+            local_start.extend([0, 0]);
+            exp_old.push(0);
+            exp_new.push(0);
+        }
+        if start == target {
+            return Ok(0);
+        }
+        let mut start_level = None;
+        // Level 1 from the target.
+        self.link_level(graph, 0, true, start, &mut start_level, c);
         let mut t = 0;
-        while self.stamp[start] != s {
-            // Level t + 1: the nodes that receive energy at this sweep.
-            let (a, b) = (self.level_start[t], self.level_start[t + 1]);
-            for i in a..b {
-                let (lo, hi) = graph.slots(self.order[i] as usize);
-                for &j in &targets[lo..hi] {
-                    let ju = j as usize;
-                    if self.stamp[ju] != s {
-                        self.stamp[ju] = s;
-                        self.level[ju] = (t + 1) as u32;
-                        self.e_old[ju] = 0.0;
-                        self.e_new[ju] = 0.0;
-                        self.order.push(j);
-                    }
-                }
-            }
-            if self.order.len() == b {
+        while start_level.is_none_or(|s| t < s) {
+            if self.order.len() == self.level_start[t + 1] {
+                // The last level found no new node: the start lies elsewhere.
                 return Err(StragenError::Unreachable {
                     from: start,
                     to: target,
@@ -149,79 +180,118 @@ impl Planner {
             }
             self.level_start.push(self.order.len());
             t += 1;
+            // Level t's neighbour lists; they find level t + 1, except at the
+            // start's level, the last one swept.
+            let last = start_level == Some(t);
+            self.link_level(graph, t, !last, start, &mut start_level, c);
             let e = self.exp_old[t - 1];
             self.exp_old.push(e);
             self.exp_new.push(e);
-            self.sweep(graph, t, s);
+            self.sweep(t);
             std::mem::swap(&mut self.e_old, &mut self.e_new);
             self.exp_old.copy_from_slice(&self.exp_new);
         }
         Ok(t)
     }
 
-    /// Sweep `t`: the energies of levels 1..=t into `e_new` from `e_old`.
-    fn sweep(&mut self, graph: &CsrGraph, t: usize, s: u32) {
+    /// Records the neighbour positions of every node of level `l`, in
+    /// adjacency order and padded with the sentinel. With `discover`, a
+    /// neighbour not reached yet gets the next position (it belongs to level
+    /// `l + 1`, with energy 0 so far); without, it stands as the sentinel.
+    fn link_level(
+        &mut self,
+        graph: &CsrGraph,
+        l: usize,
+        discover: bool,
+        start: usize,
+        start_level: &mut Option<usize>,
+        c: u32,
+    ) {
         let targets = graph.targets();
         let mu = graph.mu();
         let Planner {
-            stamp,
-            level,
+            marks,
             order,
+            mu_pos,
             e_old,
             e_new,
+            local_start,
+            local,
+            level_start,
+            ..
+        } = self;
+        for i in level_start[l]..level_start[l + 1] {
+            let (lo, hi) = graph.slots(order[i] as usize);
+            for &j in &targets[lo..hi] {
+                let m = &mut marks[j as usize];
+                let p = if m.stamp == c {
+                    m.pos
+                } else if discover {
+                    let p = order.len() as u32;
+                    *m = Mark { stamp: c, pos: p };
+                    order.push(j);
+                    mu_pos.push(mu[j as usize]);
+                    e_old.push(0.0);
+                    e_new.push(0.0);
+                    if j as usize == start {
+                        *start_level = Some(l + 1);
+                    }
+                    p
+                } else {
+                    SENTINEL
+                };
+                local.push(p);
+            }
+            while (local.len() - local_start[i]) % WIDTH != 0 {
+                local.push(SENTINEL);
+            }
+            local_start.push(local.len());
+        }
+    }
+
+    /// Sweep `t`: the energies of levels 1..=t into `e_new` from `e_old`.
+    /// Level t is the newest: its nodes and the level above hold no energy yet.
+    fn sweep(&mut self, t: usize) {
+        let Planner {
+            mu_pos,
+            e_old,
+            e_new,
+            local_start,
+            local,
             level_start,
             exp_old,
             exp_new,
             ..
         } = self;
         for l in 1..=t {
+            let (a, b) = (level_start[l], level_start[l + 1]);
             let el = exp_old[l];
-            let down = pow2(exp_old[l - 1] - el);
-            let nodes = &order[level_start[l]..level_start[l + 1]];
-            let mut max = 0.0f64;
-            if l < t {
-                // Every neighbour is reached, at level l - 1, l or l + 1.
-                let up = pow2(exp_old[l + 1] - el);
-                let factor = [down, 1.0, up];
-                for &v in nodes {
-                    let v = v as usize;
-                    let (lo, hi) = graph.slots(v);
-                    let mut sum = 0.0;
-                    for &j in &targets[lo..hi] {
-                        let j = j as usize;
-                        sum += e_old[j] * factor[level[j] as usize + 1 - l];
-                    }
-                    let x = sum * mu[v];
-                    e_new[v] = x;
-                    max = max.max(x);
-                }
+            let (starts, mus) = (&local_start[a..=b], &mu_pos[a..b]);
+            let max = if exp_old[l - 1] == el && (l == t || exp_old[l + 1] == el) {
+                // One scale around: plain sums.
+                sweep_plain(e_old, local, starts, mus, &mut e_new[a..b])
             } else {
-                // The new level: only the previous level holds energy nearby.
-                for &v in nodes {
-                    let v = v as usize;
-                    let (lo, hi) = graph.slots(v);
-                    let mut sum = 0.0;
-                    for &j in &targets[lo..hi] {
-                        let j = j as usize;
-                        if stamp[j] == s && level[j] as usize + 1 == l {
-                            sum += e_old[j] * down;
-                        }
-                    }
-                    let x = sum * mu[v];
-                    e_new[v] = x;
-                    max = max.max(x);
-                }
-            }
-            let k = if l == t || !(pow2(-LIMIT)..=pow2(LIMIT)).contains(&max) {
-                exponent(max)
-            } else {
+                // Neighbours at level l - 1, l or l + 1, which their position
+                // tells, on their levels' scales.
+                let up = if l == t {
+                    1.0
+                } else {
+                    pow2(exp_old[l + 1] - el)
+                };
+                let factor = [pow2(exp_old[l - 1] - el), 1.0, up];
+                let bounds = (a as u32, b as u32);
+                sweep_scaled(e_old, local, starts, mus, &mut e_new[a..b], bounds, factor)
+            };
+            let k = if (pow2(-LIMIT)..=pow2(LIMIT)).contains(&max) {
                 0
+            } else {
+                exponent(max)
             };
             exp_new[l] = el + k;
             if k != 0 {
                 let f = pow2(-k);
-                for &v in nodes {
-                    e_new[v as usize] *= f;
+                for x in &mut e_new[a..b] {
+                    *x *= f;
                 }
             }
         }
@@ -230,44 +300,94 @@ impl Planner {
     /// The walk from `start` down the levels to `target` after [`Self::diffuse`].
     fn walk(
         &self,
-        graph: &CsrGraph,
         start: usize,
         target: usize,
         sweeps: usize,
         leg: &mut Vec<usize>,
         log10: &mut Vec<f64>,
     ) -> Result<()> {
-        let s = self.current;
-        let targets = graph.targets();
         leg.clear();
-        let mut v = start;
-        leg.push(v);
-        log10.push(self.log10_energy(v, sweeps));
+        let mut pos = self.marks[start].pos as usize;
+        leg.push(start);
+        log10.push(self.log10_energy(pos, sweeps));
         for l in (1..=sweeps).rev() {
-            let (lo, hi) = graph.slots(v);
+            let below = self.level_start[l - 1]..self.level_start[l];
             let mut best: Option<(usize, f64)> = None;
-            for &j in &targets[lo..hi] {
-                let j = j as usize;
-                if self.stamp[j] == s && self.level[j] as usize + 1 == l {
-                    let e = self.e_old[j];
+            for &p in &self.local[self.local_start[pos]..self.local_start[pos + 1]] {
+                let p = p as usize;
+                if below.contains(&p) {
+                    let e = self.e_old[p];
                     if best.is_none_or(|(_, be)| e > be) {
-                        best = Some((j, e));
+                        best = Some((p, e));
                     }
                 }
             }
             // Every node of level l >= 1 has a neighbour at level l - 1.
-            let Some((j, _)) = best else {
+            let Some((p, _)) = best else {
                 return Err(StragenError::Unreachable {
                     from: start,
                     to: target,
                 });
             };
-            v = j;
-            leg.push(v);
-            log10.push(self.log10_energy(v, l - 1));
+            pos = p;
+            leg.push(self.order[p] as usize);
+            log10.push(self.log10_energy(p, l - 1));
         }
         Ok(())
     }
+}
+
+/// New energies of the consecutive positions whose neighbour lists start at
+/// `starts` (one more entry than nodes), all neighbours on one scale; returns
+/// the largest.
+#[inline]
+fn sweep_plain(e_old: &[f64], local: &[u32], starts: &[usize], mu: &[f64], out: &mut [f64]) -> f64 {
+    let mut max = 0.0;
+    for ((w, &m), o) in starts.windows(2).zip(mu).zip(out) {
+        let mut sum = 0.0;
+        for chunk in local[w[0]..w[1]].chunks_exact(WIDTH) {
+            for &p in chunk {
+                sum += e_old[p as usize];
+            }
+        }
+        let x = sum * m;
+        *o = x;
+        if x > max {
+            max = x;
+        }
+    }
+    max
+}
+
+/// As [`sweep_plain`] with neighbours on three scales: positions below
+/// `bounds.0` (the level below) weigh `factor[0]`, from `bounds.1` on (the
+/// level above) `factor[2]`, the others `factor[1]`.
+#[inline]
+fn sweep_scaled(
+    e_old: &[f64],
+    local: &[u32],
+    starts: &[usize],
+    mu: &[f64],
+    out: &mut [f64],
+    bounds: (u32, u32),
+    factor: [f64; 3],
+) -> f64 {
+    let mut max = 0.0;
+    for ((w, &m), o) in starts.windows(2).zip(mu).zip(out) {
+        let mut sum = 0.0;
+        for chunk in local[w[0]..w[1]].chunks_exact(WIDTH) {
+            for &p in chunk {
+                let k = usize::from(p >= bounds.0) + usize::from(p >= bounds.1);
+                sum += e_old[p as usize] * factor[k];
+            }
+        }
+        let x = sum * m;
+        *o = x;
+        if x > max {
+            max = x;
+        }
+    }
+    max
 }
 
 /// The naive twin of [`Planner::energy_field`]: dense synchronous sweeps over

@@ -1,15 +1,16 @@
 //! Dijkstra, A* and breadth-first search over a [`CsrGraph`], with the
 //! [`Planner`]'s reusable scratch space.
 //!
-//! The heap holds `(key, node)` with the key an `f64 >= 0` as its bit
-//! pattern (for non-negative floats the bit order is the numeric order).
-//! Entries are never decreased in place: a better distance pushes a new entry
-//! and the old one is skipped when popped (its key no longer matches).
+//! A better distance pushes a new heap entry; a node is settled the first
+//! time it is popped and later entries for it are skipped. A settled node's
+//! label and predecessor are final, so predecessor chains never change.
+//! [`Method::Dijkstra`](super::Method::Dijkstra) searches from both ends at
+//! once; the one-sided search (`search_leg::<false>`) is its twin in the
+//! tests.
 
-use super::{astar_coords, CsrGraph, Planner, NONE};
+use super::{astar_coords, CsrGraph, Planner, SearchNode, NONE};
 use crate::index::sq_dist;
 use crate::{Result, StragenError};
-use std::cmp::Reverse;
 
 /// The A* heuristic is shrunk by this factor so that rounding in the
 /// distance computations can never make it overestimate.
@@ -25,13 +26,13 @@ impl Planner {
         to: usize,
         leg: &mut Vec<usize>,
     ) -> Result<()> {
-        let s = self.begin(graph.n_nodes());
-        let coords = if ASTAR {
+        let seen = self.begin(graph.n_nodes());
+        let settled = seen + 1;
+        let (xy, k) = if ASTAR {
             astar_coords(graph)?
         } else {
             (&[][..], 1)
         };
-        let (xy, k) = coords;
         let goal_xy = if ASTAR {
             &xy[to * k..(to + 1) * k]
         } else {
@@ -47,59 +48,155 @@ impl Planner {
         let targets = graph.targets();
         let costs = graph.costs();
         let Planner {
-            stamp,
-            dist,
-            hval,
-            prev,
-            heap,
-            ..
+            search, hval, heap, ..
         } = self;
         heap.clear();
-        stamp[from] = s;
-        dist[from] = 0.0;
-        prev[from] = NONE;
-        let h0 = h(from);
-        if ASTAR {
-            hval[from] = h0;
-        }
-        heap.push(Reverse((h0.to_bits(), from as u32)));
+        search[from] = SearchNode {
+            dist: 0.0,
+            prev: NONE,
+            stamp: seen,
+        };
+        heap.push(h(from), from as u32);
         let mut found = false;
-        while let Some(Reverse((key, v))) = heap.pop() {
+        while let Some((_, v)) = heap.pop() {
             let v = v as usize;
-            let dv = dist[v];
-            let f = if ASTAR { dv + hval[v] } else { dv };
-            if key != f.to_bits() {
-                continue; // stale: v was reached more cheaply since
+            let node = &mut search[v];
+            if node.stamp == settled {
+                continue;
             }
+            node.stamp = settled;
+            let dv = node.dist;
             if v == to {
                 found = true;
                 break;
             }
             let (lo, hi) = graph.slots(v);
-            for p in lo..hi {
-                let j = targets[p] as usize;
-                let nd = dv + costs[p];
-                if stamp[j] != s {
-                    stamp[j] = s;
-                    let hj = h(j);
+            for (&j, &c) in targets[lo..hi].iter().zip(&costs[lo..hi]) {
+                let ju = j as usize;
+                let nd = dv + c;
+                let sj = &mut search[ju];
+                if sj.stamp == settled {
+                    continue;
+                }
+                if sj.stamp != seen {
+                    *sj = SearchNode {
+                        dist: nd,
+                        prev: v as u32,
+                        stamp: seen,
+                    };
+                    let hj = h(ju);
                     if ASTAR {
-                        hval[j] = hj;
+                        hval[ju] = hj;
                     }
-                    dist[j] = nd;
-                    prev[j] = v as u32;
-                    heap.push(Reverse(((nd + hj).to_bits(), j as u32)));
-                } else if nd < dist[j] {
-                    dist[j] = nd;
-                    prev[j] = v as u32;
-                    let fj = if ASTAR { nd + hval[j] } else { nd };
-                    heap.push(Reverse((fj.to_bits(), j as u32)));
+                    heap.push(nd + hj, j);
+                } else if nd < sj.dist {
+                    sj.dist = nd;
+                    sj.prev = v as u32;
+                    let f = if ASTAR { nd + hval[ju] } else { nd };
+                    heap.push(f, j);
                 }
             }
         }
         if !found {
             return Err(StragenError::Unreachable { from, to });
         }
-        trace_back(prev, from, to, leg);
+        trace_back(search, from, to, leg);
+        Ok(())
+    }
+
+    /// Least-cost leg from `from` to `to` into `leg` by bidirectional
+    /// Dijkstra: the side whose queue has the smaller least key settles next;
+    /// every improved label is checked against the other side's label of the
+    /// same node for the best meeting; the search stops once the two least
+    /// keys add up to at least the best meeting. Ids are valid and in one
+    /// component.
+    pub(super) fn bidirectional_leg(
+        &mut self,
+        graph: &CsrGraph,
+        from: usize,
+        to: usize,
+        leg: &mut Vec<usize>,
+    ) -> Result<()> {
+        leg.clear();
+        if from == to {
+            leg.push(from);
+            return Ok(());
+        }
+        let seen = self.begin(graph.n_nodes());
+        let settled = seen + 1;
+        let targets = graph.targets();
+        let costs = graph.costs();
+        let Planner {
+            search,
+            search_b,
+            heap,
+            heap_b,
+            ..
+        } = self;
+        heap.clear();
+        heap_b.clear();
+        let root = SearchNode {
+            dist: 0.0,
+            prev: NONE,
+            stamp: seen,
+        };
+        search[from] = root;
+        search_b[to] = root;
+        heap.push(0.0, from as u32);
+        heap_b.push(0.0, to as u32);
+        let mut best = f64::INFINITY;
+        let mut meet = NONE;
+        while let (Some(kf), Some(kb)) = (heap.peek_key(), heap_b.peek_key()) {
+            if kf + kb >= best {
+                break;
+            }
+            let (queue, mine, other) = if kf <= kb {
+                (&mut *heap, &mut *search, &*search_b)
+            } else {
+                (&mut *heap_b, &mut *search_b, &*search)
+            };
+            let Some((_, v)) = queue.pop() else { break };
+            let v = v as usize;
+            if mine[v].stamp == settled {
+                continue;
+            }
+            mine[v].stamp = settled;
+            let dv = mine[v].dist;
+            let (lo, hi) = graph.slots(v);
+            for (&j, &c) in targets[lo..hi].iter().zip(&costs[lo..hi]) {
+                let ju = j as usize;
+                let nd = dv + c;
+                let sj = &mut mine[ju];
+                if sj.stamp == settled || (sj.stamp == seen && nd >= sj.dist) {
+                    continue;
+                }
+                *sj = SearchNode {
+                    dist: nd,
+                    prev: v as u32,
+                    stamp: seen,
+                };
+                queue.push(nd, j);
+                let o = other[ju];
+                if (o.stamp == seen || o.stamp == settled) && nd + o.dist < best {
+                    best = nd + o.dist;
+                    meet = j;
+                }
+            }
+        }
+        if meet == NONE {
+            return Err(StragenError::Unreachable { from, to });
+        }
+        let meet = meet as usize;
+        trace_back(search, from, meet, leg);
+        let mut v = meet;
+        while v != to {
+            let p = search_b[v].prev;
+            if p == NONE {
+                break; // cannot happen for a node the search reached
+            }
+            v = p as usize;
+            leg.push(v);
+        }
         Ok(())
     }
 
@@ -111,38 +208,36 @@ impl Planner {
         to: usize,
         leg: &mut Vec<usize>,
     ) -> Result<()> {
-        let s = self.begin(graph.n_nodes());
+        let seen = self.begin(graph.n_nodes());
         let targets = graph.targets();
-        let Planner {
-            stamp, prev, order, ..
-        } = self;
-        order.clear();
-        stamp[from] = s;
-        prev[from] = NONE;
-        order.push(from as u32);
+        let Planner { search, queue, .. } = self;
+        queue.clear();
+        search[from].stamp = seen;
+        search[from].prev = NONE;
+        queue.push(from as u32);
         let mut head = 0;
         let mut found = from == to;
-        'search: while head < order.len() && !found {
-            let v = order[head] as usize;
+        'search: while head < queue.len() && !found {
+            let v = queue[head];
             head += 1;
-            let (lo, hi) = graph.slots(v);
+            let (lo, hi) = graph.slots(v as usize);
             for &j in &targets[lo..hi] {
-                let ju = j as usize;
-                if stamp[ju] != s {
-                    stamp[ju] = s;
-                    prev[ju] = v as u32;
-                    if ju == to {
+                let sj = &mut search[j as usize];
+                if sj.stamp != seen {
+                    sj.stamp = seen;
+                    sj.prev = v;
+                    if j as usize == to {
                         found = true;
                         break 'search;
                     }
-                    order.push(j);
+                    queue.push(j);
                 }
             }
         }
         if !found {
             return Err(StragenError::Unreachable { from, to });
         }
-        trace_back(prev, from, to, leg);
+        trace_back(search, from, to, leg);
         Ok(())
     }
 
@@ -152,37 +247,41 @@ impl Planner {
     /// Errors: [`StragenError::UnknownNode`] when `source` does not exist.
     pub fn distances(&mut self, graph: &CsrGraph, source: usize) -> Result<Vec<f64>> {
         graph.check_node(source)?;
-        let s = self.begin(graph.n_nodes());
+        let seen = self.begin(graph.n_nodes());
+        let settled = seen + 1;
         let targets = graph.targets();
         let costs = graph.costs();
-        let Planner {
-            stamp, dist, heap, ..
-        } = self;
+        let Planner { search, heap, .. } = self;
         heap.clear();
-        stamp[source] = s;
-        dist[source] = 0.0;
-        heap.push(Reverse((0f64.to_bits(), source as u32)));
-        while let Some(Reverse((key, v))) = heap.pop() {
+        search[source] = SearchNode {
+            dist: 0.0,
+            prev: NONE,
+            stamp: seen,
+        };
+        heap.push(0.0, source as u32);
+        while let Some((_, v)) = heap.pop() {
             let v = v as usize;
-            let dv = dist[v];
-            if key != dv.to_bits() {
+            if search[v].stamp == settled {
                 continue;
             }
+            search[v].stamp = settled;
+            let dv = search[v].dist;
             let (lo, hi) = graph.slots(v);
-            for p in lo..hi {
-                let j = targets[p] as usize;
-                let nd = dv + costs[p];
-                if stamp[j] != s || nd < dist[j] {
-                    stamp[j] = s;
-                    dist[j] = nd;
-                    heap.push(Reverse((nd.to_bits(), j as u32)));
+            for (&j, &c) in targets[lo..hi].iter().zip(&costs[lo..hi]) {
+                let nd = dv + c;
+                let sj = &mut search[j as usize];
+                if sj.stamp != settled && (sj.stamp != seen || nd < sj.dist) {
+                    sj.stamp = seen;
+                    sj.dist = nd;
+                    heap.push(nd, j);
                 }
             }
         }
-        Ok((0..graph.n_nodes())
-            .map(|v| {
-                if stamp[v] == s {
-                    dist[v]
+        Ok(search[..graph.n_nodes()]
+            .iter()
+            .map(|s| {
+                if s.stamp == settled {
+                    s.dist
                 } else {
                     f64::INFINITY
                 }
@@ -192,12 +291,12 @@ impl Planner {
 }
 
 /// Follows predecessors from `to` back to `from`; writes the leg in order.
-fn trace_back(prev: &[u32], from: usize, to: usize, leg: &mut Vec<usize>) {
+fn trace_back(search: &[SearchNode], from: usize, to: usize, leg: &mut Vec<usize>) {
     leg.clear();
     let mut v = to;
     leg.push(v);
     while v != from {
-        let p = prev[v];
+        let p = search[v].prev;
         if p == NONE {
             break; // cannot happen for a node the search reached
         }
@@ -227,6 +326,44 @@ mod tests {
     }
 
     #[test]
+    fn bidirectional_equals_one_sided_dijkstra() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(3);
+        let mut p = Planner::new();
+        for _ in 0..200 {
+            let n = rng.random_range(2..40);
+            let mut edges = Vec::new();
+            for u in 0..n {
+                for v in u + 1..n {
+                    if rng.random_range(0..n) < 3 {
+                        edges.push((u, v));
+                    }
+                }
+            }
+            let costs: Vec<f64> = edges
+                .iter()
+                .map(|_| (rng.random_range(0..4) as f64) * 0.5)
+                .collect();
+            let g = CsrGraph::new(n, &edges, &costs).unwrap();
+            let (s, t) = (rng.random_range(0..n), rng.random_range(0..n));
+            let mut one = Vec::new();
+            let mut two = Vec::new();
+            let a = p.search_leg::<false>(&g, s, t, &mut one);
+            let b = p.bidirectional_leg(&g, s, t, &mut two);
+            assert_eq!(a.is_ok(), b.is_ok());
+            if a.is_ok() {
+                let len = |leg: &[usize]| -> f64 {
+                    leg.windows(2)
+                        .map(|w| g.edge_cost(w[0], w[1]).unwrap())
+                        .sum()
+                };
+                assert_eq!(len(&one), len(&two), "{s} -> {t}: {one:?} vs {two:?}");
+                assert_eq!((two[0], two[two.len() - 1]), (s, t));
+            }
+        }
+    }
+
+    #[test]
     fn astar_needs_coordinates() {
         let g = CsrGraph::hops(2, &[(0, 1)]).unwrap();
         let mut p = Planner::new();
@@ -238,12 +375,12 @@ mod tests {
     fn stamps_survive_wraparound() {
         let g = CsrGraph::hops(3, &[(0, 1), (1, 2)]).unwrap();
         let mut p = Planner::with_capacity(3);
-        p.current = u32::MAX - 2;
+        p.current = u32::MAX - 7;
         for _ in 0..6 {
             assert_eq!(p.dijkstra(&g, 0, 2).unwrap().nodes, [0, 1, 2]);
             assert_eq!(p.bfs(&g, 2, 0).unwrap().nodes, [2, 1, 0]);
         }
-        assert!(p.current < 20);
+        assert!(p.current < 100, "the stamp wrapped around");
     }
 
     #[test]

@@ -9,7 +9,8 @@
 //! - [`Method::Diffusion`]: Zeller's (1997) energy diffusion, read as DESIGN.md
 //!   item 10 says (synchronous sweeps, the walk restricted to the previous
 //!   sweep's nodes): a shortest path in hops.
-//! - [`Method::Dijkstra`]: a shortest path in edge cost (binary heap).
+//! - [`Method::Dijkstra`]: a shortest path in edge cost (bidirectional
+//!   Dijkstra, binary heaps).
 //! - [`Method::AStar`]: the same length as Dijkstra, guided by the Euclidean
 //!   distance to the goal on the cost columns (graphs from
 //!   [`CsrGraph::euclidean`] only).
@@ -25,13 +26,12 @@
 mod csr;
 mod diffusion;
 mod dijkstra;
+mod heap;
 
 pub use csr::{euclidean_costs, hop_costs, CsrGraph, MAX_NODES};
 pub use diffusion::{diffusion_naive, energy_field_naive};
 
 use crate::{Result, StragenError};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// Marks "no node" in the `u32` predecessor arrays.
 const NONE: u32 = u32::MAX;
@@ -147,29 +147,56 @@ pub struct EnergyField {
 /// [`plan_batch`] makes its own.
 #[derive(Debug, Clone, Default)]
 pub struct Planner {
-    /// Query stamp of each node: the node's other entries are valid only when
-    /// it equals `current`.
-    stamp: Vec<u32>,
+    /// Query stamp: a node's scratch entries are valid only when their stamp
+    /// is `current` ("seen") or, for searches, `current + 1` ("settled").
     current: u32,
-    /// Dijkstra / A*: tentative distance, heuristic value, predecessor.
-    dist: Vec<f64>,
+    /// Dijkstra / A* / BFS, per node id; `search_b` for the backward half
+    /// of the bidirectional Dijkstra.
+    search: Vec<SearchNode>,
+    search_b: Vec<SearchNode>,
+    /// A*: the heuristic of each seen node.
     hval: Vec<f64>,
-    prev: Vec<u32>,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
-    /// Diffusion: hop level of each reached node.
-    level: Vec<u32>,
-    /// Reached nodes in order (diffusion's levels, the BFS queue).
+    heap: heap::MinHeap,
+    heap_b: heap::MinHeap,
+    /// BFS queue.
+    queue: Vec<u32>,
+    /// Diffusion, per node id: stamp and position among the reached nodes.
+    marks: Vec<Mark>,
+    /// Diffusion, per position: reached nodes, level by level (target first).
     order: Vec<u32>,
-    /// Diffusion: energies of the last and the current sweep, scaled per level.
+    /// Diffusion, per position: `mu` of the node.
+    mu_pos: Vec<f64>,
+    /// Diffusion, per position: energies of the last and the current sweep,
+    /// scaled per level.
     e_old: Vec<f64>,
     e_new: Vec<f64>,
-    /// Diffusion: `order[level_start[l]..level_start[l + 1]]` is level l.
+    /// Diffusion: positions of the neighbours of position i are
+    /// `local[local_start[i]..local_start[i + 1]]`, in adjacency order (known
+    /// for every level but the newest).
+    local_start: Vec<usize>,
+    local: Vec<u32>,
+    /// Diffusion: positions `level_start[l]..level_start[l + 1]` are level l.
     level_start: Vec<usize>,
     /// Diffusion: true energy = scaled energy * 2^exp, per level.
     exp_old: Vec<i32>,
     exp_new: Vec<i32>,
     /// One leg of a path.
     leg: Vec<usize>,
+}
+
+/// Search state of one node.
+#[derive(Debug, Clone, Copy, Default)]
+struct SearchNode {
+    dist: f64,
+    prev: u32,
+    stamp: u32,
+}
+
+/// Diffusion state of one node.
+#[derive(Debug, Clone, Copy, Default)]
+struct Mark {
+    stamp: u32,
+    pos: u32,
 }
 
 impl Planner {
@@ -186,25 +213,25 @@ impl Planner {
     }
 
     fn grow(&mut self, n: usize) {
-        if self.stamp.len() < n {
-            self.stamp.resize(n, 0);
-            self.dist.resize(n, 0.0);
+        if self.search.len() < n {
+            self.search.resize(n, SearchNode::default());
+            self.search_b.resize(n, SearchNode::default());
             self.hval.resize(n, 0.0);
-            self.prev.resize(n, NONE);
-            self.level.resize(n, 0);
-            self.e_old.resize(n, 0.0);
-            self.e_new.resize(n, 0.0);
+            self.marks.resize(n, Mark::default());
         }
     }
 
-    /// Starts a query on a graph of `n` nodes: a fresh stamp.
+    /// Starts a query on a graph of `n` nodes: returns a fresh stamp `c`
+    /// ("seen"; `c + 1` is "settled").
     fn begin(&mut self, n: usize) -> u32 {
         self.grow(n);
-        if self.current == u32::MAX {
-            self.stamp.fill(0);
+        if self.current >= u32::MAX - 3 {
+            self.search.iter_mut().for_each(|s| s.stamp = 0);
+            self.search_b.iter_mut().for_each(|s| s.stamp = 0);
+            self.marks.iter_mut().for_each(|m| m.stamp = 0);
             self.current = 0;
         }
-        self.current += 1;
+        self.current += 2;
         self.current
     }
 
@@ -265,7 +292,7 @@ impl Planner {
                     }
                     r.map(|_| ())
                 }
-                (None, Method::Dijkstra) => self.search_leg::<false>(graph, from, to, &mut leg),
+                (None, Method::Dijkstra) => self.bidirectional_leg(graph, from, to, &mut leg),
                 (None, Method::AStar) => self.search_leg::<true>(graph, from, to, &mut leg),
                 (None, _) => self.bfs_leg(graph, from, to, &mut leg),
             }
