@@ -127,11 +127,7 @@ impl Planner {
         let targets = graph.targets();
         let costs = graph.costs();
         let Planner {
-            search,
-            search_b,
-            heap,
-            heap_b,
-            ..
+            bi, heap, heap_b, ..
         } = self;
         heap.clear();
         heap_b.clear();
@@ -140,8 +136,8 @@ impl Planner {
             prev: NONE,
             stamp: seen,
         };
-        search[from] = root;
-        search_b[to] = root;
+        bi[from][0] = root;
+        bi[to][1] = root;
         heap.push(0.0, from as u32);
         heap_b.push(0.0, to as u32);
         let mut best = f64::INFINITY;
@@ -150,34 +146,32 @@ impl Planner {
             if kf + kb >= best {
                 break;
             }
-            let (queue, mine, other) = if kf <= kb {
-                (&mut *heap, &mut *search, &*search_b)
-            } else {
-                (&mut *heap_b, &mut *search_b, &*search)
-            };
+            let side = usize::from(kf > kb);
+            let queue = if side == 0 { &mut *heap } else { &mut *heap_b };
             let Some((_, v)) = queue.pop() else { break };
             let v = v as usize;
-            if mine[v].stamp == settled {
+            if bi[v][side].stamp == settled {
                 continue;
             }
-            mine[v].stamp = settled;
-            let dv = mine[v].dist;
+            bi[v][side].stamp = settled;
+            let dv = bi[v][side].dist;
             let (lo, hi) = graph.slots(v);
             for (&j, &c) in targets[lo..hi].iter().zip(&costs[lo..hi]) {
-                let ju = j as usize;
                 let nd = dv + c;
-                let sj = &mut mine[ju];
+                let node = &mut bi[j as usize];
+                let sj = node[side];
                 if sj.stamp == settled || (sj.stamp == seen && nd >= sj.dist) {
                     continue;
                 }
-                *sj = SearchNode {
+                node[side] = SearchNode {
                     dist: nd,
                     prev: v as u32,
                     stamp: seen,
                 };
                 queue.push(nd, j);
-                let o = other[ju];
-                if (o.stamp == seen || o.stamp == settled) && nd + o.dist < best {
+                let o = node[1 - side];
+                // Seen or settled by the other side.
+                if o.stamp | 1 == settled && nd + o.dist < best {
                     best = nd + o.dist;
                     meet = j;
                 }
@@ -186,15 +180,18 @@ impl Planner {
         if meet == NONE {
             return Err(StragenError::Unreachable { from, to });
         }
+        // From the meeting node back to `from`, then on to `to`.
         let meet = meet as usize;
-        trace_back(search, from, meet, leg);
         let mut v = meet;
-        while v != to {
-            let p = search_b[v].prev;
-            if p == NONE {
-                break; // cannot happen for a node the search reached
-            }
-            v = p as usize;
+        leg.push(v);
+        while v != from && bi[v][0].prev != NONE {
+            v = bi[v][0].prev as usize;
+            leg.push(v);
+        }
+        leg.reverse();
+        let mut v = meet;
+        while v != to && bi[v][1].prev != NONE {
+            v = bi[v][1].prev as usize;
             leg.push(v);
         }
         Ok(())

@@ -132,7 +132,10 @@ mod tests {
                     assert_eq!(k.to_bits(), nk);
                     assert!(v < 1000);
                 }
-                assert_eq!(heap.peek_key().map(f64::to_bits), naive.peek().map(|r| r.0 .0));
+                assert_eq!(
+                    heap.peek_key().map(f64::to_bits),
+                    naive.peek().map(|r| r.0 .0)
+                );
             }
             while let Some(Reverse((nk, _))) = naive.pop() {
                 assert_eq!(heap.pop().map(|e| e.0.to_bits()), Some(nk));

@@ -150,10 +150,11 @@ pub struct Planner {
     /// Query stamp: a node's scratch entries are valid only when their stamp
     /// is `current` ("seen") or, for searches, `current + 1` ("settled").
     current: u32,
-    /// Dijkstra / A* / BFS, per node id; `search_b` for the backward half
-    /// of the bidirectional Dijkstra.
+    /// A* / BFS / distances, per node id.
     search: Vec<SearchNode>,
-    search_b: Vec<SearchNode>,
+    /// Bidirectional Dijkstra, per node id: forward and backward state side
+    /// by side (one cache line).
+    bi: Vec<[SearchNode; 2]>,
     /// A*: the heuristic of each seen node.
     hval: Vec<f64>,
     heap: heap::MinHeap,
@@ -215,7 +216,7 @@ impl Planner {
     fn grow(&mut self, n: usize) {
         if self.search.len() < n {
             self.search.resize(n, SearchNode::default());
-            self.search_b.resize(n, SearchNode::default());
+            self.bi.resize(n, [SearchNode::default(); 2]);
             self.hval.resize(n, 0.0);
             self.marks.resize(n, Mark::default());
         }
@@ -227,7 +228,7 @@ impl Planner {
         self.grow(n);
         if self.current >= u32::MAX - 3 {
             self.search.iter_mut().for_each(|s| s.stamp = 0);
-            self.search_b.iter_mut().for_each(|s| s.stamp = 0);
+            self.bi.iter_mut().flatten().for_each(|s| s.stamp = 0);
             self.marks.iter_mut().for_each(|m| m.stamp = 0);
             self.current = 0;
         }
