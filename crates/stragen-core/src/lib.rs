@@ -12,6 +12,7 @@ pub mod metrics;
 pub mod models;
 pub mod normalize;
 pub mod persist;
+pub mod plan;
 pub mod prune;
 pub mod sampling;
 
