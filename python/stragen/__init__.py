@@ -3,11 +3,12 @@
 
 from __future__ import annotations
 
-from stragen import datasets, exceptions, models, obstacles, robots
+from stragen import datasets, exceptions, models, obstacles, plan, robots
 from stragen._core import __version__
 from stragen.datasets import Dataset
 from stragen.exceptions import StragenError
 from stragen.models import GNG, GWR, Stragen, load
+from stragen.plan import Path, plan_many
 
 __all__ = [
     "__version__",
@@ -15,6 +16,9 @@ __all__ = [
     "exceptions",
     "models",
     "obstacles",
+    "plan",
+    "plan_many",
+    "Path",
     "robots",
     "Dataset",
     "GNG",

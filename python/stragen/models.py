@@ -10,12 +10,15 @@ import os
 import tempfile
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from stragen import _core
 from stragen.exceptions import FileFormatError, InvalidParameterError, ShapeError
+
+if TYPE_CHECKING:
+    from stragen.plan import Path
 
 __all__ = ["GNG", "GWR", "Stragen", "load", "as_training_data"]
 
@@ -195,6 +198,59 @@ class _Network:
             array, pairs, _int("iterations", iterations), group, q, seed
         )
         return norm if normalized else raw
+
+    def _default_criterion(self) -> str:
+        return "effector" if "effector" in self.groups else "hops"
+
+    def plan(
+        self,
+        start: Any,
+        goal: Any,
+        via: Sequence[Any] = (),
+        *,
+        method: str = "diffusion",
+        criterion: str | None = None,
+    ) -> "Path":
+        """Plan a trajectory over the trained map.
+
+        Parameters
+        ----------
+        start, goal, via
+            Each a full state of length D (the node nearest on the model's
+            neighbourhood columns), a ``{group: values}`` dict such as
+            ``{"effector": [1.0, 2.0]}`` (the node nearest on those groups:
+            the thesis's pattern completion), or a node index.
+        method : {"diffusion", "dijkstra", "astar", "bfs"}
+            Energy diffusion (thesis 6.2.3: fewest hops), Dijkstra through
+            the via-points in order (6.3.2: least cost), A* (least cost,
+            guided by the distance on the criterion group) or BFS.
+        criterion : str
+            Edge cost: a group name (distance on that group, raw units:
+            ``"effector"`` is the thesis's DE, ``"angles"`` joint-angle
+            variation, ``"torques"`` when the data has them) or ``"hops"``.
+            Default ``"effector"`` when the map has that group.
+
+        Returns
+        -------
+        Path
+            ``nodes``, ``states``, ``length`` (criterion units), ``energies``
+            (diffusion), ``trajectory(robot)`` for a densified joint path.
+
+        Raises
+        ------
+        UnreachableError
+            When start and goal (or two consecutive stops) lie in different
+            components of the map.
+        """
+        from stragen.plan import make_path
+
+        criterion = self._default_criterion() if criterion is None else criterion
+        raw = self._model.plan(start, goal, list(via), method, criterion)
+        return make_path(self, raw, method, criterion)
+
+    def nearest_node(self, target: Any) -> int:
+        """The node a target resolves to (a state, ``{group: values}`` or id)."""
+        return self._model.resolve(target)
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Save the model (parameters, layout, normalisation, network, history).

@@ -5,11 +5,13 @@ use crate::errors::to_py;
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::Arc;
 use stragen_core::layout::{Group, Layout};
 use stragen_core::models::gng::{GngModel, GngParams};
 use stragen_core::models::gwr::{GwrModel, GwrParams};
 use stragen_core::models::stragen::{Stragen, StragenParams};
 use stragen_core::models::{Data, Model};
+use stragen_core::plan::{MapPlanner, Method, Path, Target};
 use stragen_core::StragenError;
 
 /// A non-negative integer argument, refused with a ValueError naming it.
@@ -53,6 +55,25 @@ pub fn data(points: PyReadonlyArray2<'_, f64>, groups: Vec<(String, Vec<i64>)>) 
 #[pyclass(module = "stragen._core", name = "Model")]
 pub struct PyModel {
     pub inner: Model,
+    /// The planner over the trained map, built on first use; dropped by `fit`.
+    planner: std::sync::OnceLock<Arc<MapPlanner>>,
+}
+
+impl PyModel {
+    fn wrap(inner: Model) -> PyModel {
+        PyModel {
+            inner,
+            planner: std::sync::OnceLock::new(),
+        }
+    }
+
+    fn planner(&self) -> PyResult<Arc<MapPlanner>> {
+        if let Some(p) = self.planner.get() {
+            return Ok(p.clone());
+        }
+        let p = Arc::new(MapPlanner::new(&self.inner).map_err(to_py)?);
+        Ok(self.planner.get_or_init(|| p).clone())
+    }
 }
 
 #[pymethods]
@@ -108,9 +129,9 @@ impl PyModel {
             omega: omega.unwrap_or(d.omega),
             seed: self::seed(seed)?.unwrap_or(d.seed),
         };
-        Ok(PyModel {
-            inner: Model::Stragen(Stragen::new(params).map_err(to_py)?),
-        })
+        Ok(PyModel::wrap(Model::Stragen(
+            Stragen::new(params).map_err(to_py)?,
+        )))
     }
 
     /// A Growing Neural Gas model; `None` means the core's default for that
@@ -163,9 +184,9 @@ impl PyModel {
                 .unwrap_or(d.history_samples),
             seed: self::seed(seed)?.unwrap_or(d.seed),
         };
-        Ok(PyModel {
-            inner: Model::Gng(GngModel::new(params).map_err(to_py)?),
-        })
+        Ok(PyModel::wrap(Model::Gng(
+            GngModel::new(params).map_err(to_py)?,
+        )))
     }
 
     /// A Grow When Required model; `None` means the core's default for that
@@ -229,9 +250,9 @@ impl PyModel {
                 .unwrap_or(d.history_samples),
             seed: self::seed(seed)?.unwrap_or(d.seed),
         };
-        Ok(PyModel {
-            inner: Model::Gwr(GwrModel::new(params).map_err(to_py)?),
-        })
+        Ok(PyModel::wrap(Model::Gwr(
+            GwrModel::new(params).map_err(to_py)?,
+        )))
     }
 
     /// The model's kind: "stragen", "gng" or "gwr".
@@ -255,6 +276,7 @@ impl PyModel {
         let t_max = count("t_max", t_max)?;
         let data = data(points, groups)?;
         let mut pending: Option<PyErr> = None;
+        self.planner = std::sync::OnceLock::new();
         let model = &mut self.inner;
         let result = py.detach(|| {
             let mut report = |done: usize, total: usize| -> bool {
@@ -458,7 +480,76 @@ impl PyModel {
         let inner = py
             .detach(|| stragen_core::persist::from_json(text))
             .map_err(to_py)?;
-        Ok(PyModel { inner })
+        Ok(PyModel::wrap(inner))
+    }
+
+    /// Plans from `start` to `goal` through `via` (thesis 6.2.3, 6.3.2).
+    /// Targets are node ids, full states, or `{group: values}` dicts.
+    /// Returns a dict: `nodes` (int64), `length`, `energies` (diffusion only).
+    #[pyo3(signature = (start, goal, via=Vec::new(), method="diffusion", criterion="hops"))]
+    fn plan<'py>(
+        &self,
+        py: Python<'py>,
+        start: &Bound<'py, PyAny>,
+        goal: &Bound<'py, PyAny>,
+        via: Vec<Bound<'py, PyAny>>,
+        method: &str,
+        criterion: &str,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let method: Method = method.parse().map_err(to_py)?;
+        let (start, goal) = (target(start)?, target(goal)?);
+        let via = via.iter().map(target).collect::<PyResult<Vec<_>>>()?;
+        let planner = self.planner()?;
+        let path = py
+            .detach(|| planner.plan(&start, &goal, &via, method, criterion))
+            .map_err(to_py)?;
+        path_dict(py, path)
+    }
+
+    /// Plans every `(starts[i], goals[i])` pair in parallel (the GIL is
+    /// released). Returns a list of dicts as `plan`, or of error messages for
+    /// the pairs that failed.
+    #[pyo3(signature = (starts, goals, method="diffusion", criterion="hops"))]
+    fn plan_many<'py>(
+        &self,
+        py: Python<'py>,
+        starts: Vec<Bound<'py, PyAny>>,
+        goals: Vec<Bound<'py, PyAny>>,
+        method: &str,
+        criterion: &str,
+    ) -> PyResult<Vec<Py<PyAny>>> {
+        if starts.len() != goals.len() {
+            return Err(to_py(StragenError::Shape {
+                what: "goals".into(),
+                got: format!("{} targets", goals.len()),
+                expected: format!("{} (one per start)", starts.len()),
+            }));
+        }
+        let method: Method = method.parse().map_err(to_py)?;
+        let pairs = starts
+            .iter()
+            .zip(&goals)
+            .map(|(a, b)| Ok((target(a)?, target(b)?)))
+            .collect::<PyResult<Vec<_>>>()?;
+        let planner = self.planner()?;
+        let results = py
+            .detach(|| planner.plan_many(&pairs, method, criterion))
+            .map_err(to_py)?;
+        results
+            .into_iter()
+            .map(|r| match r {
+                Ok(path) => Ok(path_dict(py, path)?.into_any().unbind()),
+                Err(e) => Ok(pyo3::types::PyString::new(py, &e.to_string())
+                    .into_any()
+                    .unbind()),
+            })
+            .collect()
+    }
+
+    /// Index of the node a target resolves to (pattern completion).
+    fn resolve(&self, target_obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+        let t = target(target_obj)?;
+        self.planner()?.resolve(&t).map_err(to_py)
     }
 
     fn __repr__(&self) -> String {
@@ -469,4 +560,70 @@ impl PyModel {
             self.n_edges()
         )
     }
+}
+
+/// A plan target from a Python object: an int node id, a `{group: values}`
+/// dict, or a full state (a sequence of floats).
+fn target(obj: &Bound<'_, PyAny>) -> PyResult<Target> {
+    use pyo3::types::{PyBool, PyInt};
+    if obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>() {
+        let n: i64 = obj.extract()?;
+        return Ok(Target::Node(count("node", n)?));
+    }
+    if let Ok(d) = obj.downcast::<PyDict>() {
+        let mut groups = Vec::new();
+        for (k, v) in d.iter() {
+            let name: String = k.extract().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err("target dict keys must be group names")
+            })?;
+            let values = floats(&v, &format!("target group {name:?}"))?;
+            groups.push((name, values));
+        }
+        return Ok(Target::Groups(groups));
+    }
+    Ok(Target::State(floats(obj, "target state")?))
+}
+
+/// A flat list of floats from a number, a sequence or a numpy array.
+fn floats(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+    if let Ok(x) = obj.extract::<f64>() {
+        return Ok(vec![x]);
+    }
+    let np = obj.py().import("numpy")?;
+    let arr = np.call_method1("asarray", (obj, "float64")).map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "{what} must be numbers, got {}",
+            obj.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
+    })?;
+    let flat = arr.call_method0("ravel")?;
+    let ndim: usize = arr.getattr("ndim")?.extract()?;
+    if ndim > 1 {
+        return Err(to_py(StragenError::Shape {
+            what: what.to_string(),
+            got: format!("{ndim} dimensions"),
+            expected: "a flat list of numbers".into(),
+        }));
+    }
+    flat.call_method0("tolist")?.extract()
+}
+
+fn path_dict(py: Python<'_>, path: Path) -> PyResult<Bound<'_, PyDict>> {
+    let out = PyDict::new(py);
+    let nodes: Vec<i64> = path.nodes.iter().map(|&n| n as i64).collect();
+    out.set_item("nodes", nodes.into_pyarray(py))?;
+    out.set_item("length", path.length)?;
+    match path.diffusion {
+        Some(t) => {
+            out.set_item("energies", t.energies.into_pyarray(py))?;
+            out.set_item("log10_energies", t.log10_energies.into_pyarray(py))?;
+            out.set_item("sweeps", t.sweeps)?;
+        }
+        None => {
+            out.set_item("energies", py.None())?;
+            out.set_item("log10_energies", py.None())?;
+            out.set_item("sweeps", py.None())?;
+        }
+    }
+    Ok(out)
 }

@@ -126,6 +126,20 @@ impl Model {
         }
     }
 
+    /// The trained state, if any.
+    pub fn state(&self) -> Option<&State> {
+        match self {
+            Model::Stragen(m) => m.state(),
+            Model::Gng(m) => m.state(),
+            Model::Gwr(m) => m.state(),
+        }
+    }
+
+    /// The map from raw units to the model's learning units, once trained.
+    pub fn scale(&self) -> Option<&crate::normalize::MinMax> {
+        self.state().map(|s| &s.scale)
+    }
+
     /// The model as a [`Learner`].
     pub fn learner(&self) -> &dyn Learner {
         match self {

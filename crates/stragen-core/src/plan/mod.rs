@@ -23,11 +23,13 @@
 //! Naive twins, for the tests: [`energy_field_naive`] and [`diffusion_naive`]
 //! (dense, unscaled sweeps over every node, as printed).
 
+mod criteria;
 mod csr;
 mod diffusion;
 mod dijkstra;
 mod heap;
 
+pub use criteria::{MapPlanner, Target};
 pub use csr::{euclidean_costs, hop_costs, CsrGraph, MAX_NODES};
 pub use diffusion::{diffusion_naive, energy_field_naive};
 

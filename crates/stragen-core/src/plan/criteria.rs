@@ -1,0 +1,207 @@
+//! Planning on a trained model: edge costs by criterion, start/goal/via
+//! targets resolved to nodes (the thesis's pattern completion), and batches.
+
+use super::{plan_batch, CsrGraph, Method, Path, Planner};
+use crate::index::Index;
+use crate::layout::{select_cols, Layout};
+use crate::models::Model;
+use crate::{Result, StragenError};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+/// Where a plan starts, ends or passes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Target {
+    /// A node id of the map.
+    Node(usize),
+    /// A full state (length D, raw units): the node nearest on the model's
+    /// neighbourhood columns.
+    State(Vec<f64>),
+    /// Values of some groups, e.g. only an effector position: the node
+    /// nearest on those groups' columns, in raw units.
+    Groups(Vec<(String, Vec<f64>)>),
+}
+
+/// A trained map ready for planning. Graphs are built once per criterion and
+/// cached; the planner is safe to share between threads.
+#[derive(Debug)]
+pub struct MapPlanner {
+    nodes: Vec<f64>,
+    dim: usize,
+    layout: Layout,
+    edges: Vec<(usize, usize)>,
+    /// Nearest-node search on the model's own neighbourhood (learning units).
+    eta: Vec<usize>,
+    eta_index: Index,
+    scale: crate::normalize::MinMax,
+    graphs: Mutex<HashMap<String, Arc<CsrGraph>>>,
+    indexes: Mutex<HashMap<Vec<usize>, Arc<Index>>>,
+}
+
+impl MapPlanner {
+    /// A planner over the trained network of `model`.
+    pub fn new(model: &Model) -> Result<MapPlanner> {
+        let learner = model.learner();
+        let (Some(net), Some(layout)) = (learner.network(), learner.layout()) else {
+            return Err(StragenError::EmptyData(
+                "the model is not trained yet: call fit first".into(),
+            ));
+        };
+        if net.n_nodes() == 0 {
+            return Err(StragenError::EmptyData("the map has no node".into()));
+        }
+        let scale = model
+            .scale()
+            .cloned()
+            .unwrap_or_else(|| crate::normalize::MinMax::identity(net.dim()));
+        let mut eta_index = Index::new(net.eta().len());
+        for i in 0..net.n_nodes() {
+            eta_index.push(net.eta_point(i));
+        }
+        Ok(MapPlanner {
+            nodes: learner.nodes_raw(),
+            dim: net.dim(),
+            layout: layout.clone(),
+            edges: net.edge_pairs(),
+            eta: net.eta().to_vec(),
+            eta_index,
+            scale,
+            graphs: Mutex::new(HashMap::new()),
+            indexes: Mutex::new(HashMap::new()),
+        })
+    }
+
+    /// Number of nodes.
+    pub fn n_nodes(&self) -> usize {
+        self.nodes.len() / self.dim
+    }
+
+    /// The graph whose edge costs follow `criterion`: a group name (the
+    /// distance between the ends on that group's columns, raw units) or
+    /// `"hops"` (one per edge).
+    pub fn graph(&self, criterion: &str) -> Result<Arc<CsrGraph>> {
+        let mut cache = self.graphs.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(g) = cache.get(criterion) {
+            return Ok(g.clone());
+        }
+        let graph = if criterion == "hops" {
+            CsrGraph::hops(self.n_nodes(), &self.edges)?
+        } else {
+            let cols = self.layout.cols(criterion)?;
+            CsrGraph::euclidean(&self.edges, &self.nodes, self.dim, &cols)?
+        };
+        let graph = Arc::new(graph);
+        cache.insert(criterion.to_string(), graph.clone());
+        Ok(graph)
+    }
+
+    fn group_index(&self, cols: &[usize]) -> Arc<Index> {
+        let mut cache = self.indexes.lock().unwrap_or_else(|p| p.into_inner());
+        cache
+            .entry(cols.to_vec())
+            .or_insert_with(|| {
+                let mut idx = Index::new(cols.len());
+                for p in select_cols(&self.nodes, self.dim, cols).chunks_exact(cols.len()) {
+                    idx.push(p);
+                }
+                Arc::new(idx)
+            })
+            .clone()
+    }
+
+    /// The node a target stands for.
+    pub fn resolve(&self, target: &Target) -> Result<usize> {
+        match target {
+            Target::Node(n) => {
+                if *n < self.n_nodes() {
+                    Ok(*n)
+                } else {
+                    Err(StragenError::UnknownNode {
+                        node: *n,
+                        n_nodes: self.n_nodes(),
+                    })
+                }
+            }
+            Target::State(x) => {
+                if x.len() != self.dim {
+                    return Err(StragenError::Shape {
+                        what: "target state".into(),
+                        got: format!("{} values", x.len()),
+                        expected: format!(
+                            "{} (one per column) or a {{group: values}} dict",
+                            self.dim
+                        ),
+                    });
+                }
+                crate::error::check_finite("target state", x, self.dim)?;
+                let q: Vec<f64> = self
+                    .eta
+                    .iter()
+                    .map(|&c| self.scale.forward_value(c, x[c]))
+                    .collect();
+                Ok(self.eta_index.nearest(&q).map_or(0, |(i, _)| i))
+            }
+            Target::Groups(groups) => {
+                if groups.is_empty() {
+                    return Err(StragenError::param("target", "{}", "at least one group"));
+                }
+                let mut cols = Vec::new();
+                let mut values = Vec::new();
+                for (name, v) in groups {
+                    let c = self.layout.cols(name)?;
+                    if c.len() != v.len() {
+                        return Err(StragenError::Shape {
+                            what: format!("target group {name:?}"),
+                            got: format!("{} values", v.len()),
+                            expected: format!("{} (the group's columns)", c.len()),
+                        });
+                    }
+                    crate::error::check_finite(
+                        &format!("target group {name:?}"),
+                        v,
+                        v.len().max(1),
+                    )?;
+                    cols.extend(c);
+                    values.extend_from_slice(v);
+                }
+                let idx = self.group_index(&cols);
+                Ok(idx.nearest(&values).map_or(0, |(i, _)| i))
+            }
+        }
+    }
+
+    /// Plans from `start` to `goal` through `via`, in order.
+    pub fn plan(
+        &self,
+        start: &Target,
+        goal: &Target,
+        via: &[Target],
+        method: Method,
+        criterion: &str,
+    ) -> Result<Path> {
+        let graph = self.graph(criterion)?;
+        let s = self.resolve(start)?;
+        let g = self.resolve(goal)?;
+        let v = via
+            .iter()
+            .map(|t| self.resolve(t))
+            .collect::<Result<Vec<_>>>()?;
+        Planner::with_capacity(self.n_nodes()).plan(&graph, method, s, g, &v)
+    }
+
+    /// Plans every `(start, goal)` pair in parallel; results in input order,
+    /// the same at any thread count.
+    pub fn plan_many(
+        &self,
+        pairs: &[(Target, Target)],
+        method: Method,
+        criterion: &str,
+    ) -> Result<Vec<Result<Path>>> {
+        let graph = self.graph(criterion)?;
+        let mut queries = Vec::with_capacity(pairs.len());
+        for (a, b) in pairs {
+            queries.push((self.resolve(a)?, self.resolve(b)?));
+        }
+        Ok(plan_batch(&graph, method, &queries))
+    }
+}

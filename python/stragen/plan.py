@@ -1,0 +1,280 @@
+"""Trajectories over a trained map: :class:`Path` (the planned nodes and
+states), :class:`Trajectory` (a densified joint-space trajectory a controller
+can follow) and :func:`plan_many`.
+
+Planning itself runs in the Rust core (energy diffusion, Dijkstra, A*, BFS);
+this module turns its node lists into states and joint trajectories in numpy.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from stragen.exceptions import InvalidParameterError, UnknownGroupError
+
+__all__ = ["Path", "Trajectory", "plan_many", "METHODS"]
+
+#: Planning methods: energy diffusion (thesis 6.2.3, fewest hops), Dijkstra
+#: (6.3.2, least cost), A* (least cost, group criteria only), BFS (fewest hops).
+METHODS = ("diffusion", "dijkstra", "astar", "bfs")
+
+TargetLike = int | Sequence[float] | np.ndarray | Mapping[str, Sequence[float]]
+
+
+@dataclasses.dataclass(frozen=True)
+class Trajectory:
+    """A densified joint-space trajectory.
+
+    Attributes
+    ----------
+    q : ndarray, (K, n_joints)
+        Joint angles, in the dataset's angle units, from start to goal; no
+        two consecutive rows differ by more than ``max_step`` in any joint.
+    node_rows : ndarray of int, (k,)
+        Row of ``q`` at which each path node is reached.
+    effector : ndarray or None, (K, 2 or 3)
+        Effector positions by forward kinematics (when a robot was given).
+    max_jump : float
+        Largest effector displacement between consecutive rows (robot given),
+        else between consecutive path nodes on the effector group.
+    collisions : ndarray of bool or None, (K,)
+        Rows in collision with the given obstacles.
+    """
+
+    q: np.ndarray
+    node_rows: np.ndarray
+    effector: np.ndarray | None
+    max_jump: float
+    collisions: np.ndarray | None = None
+
+    @property
+    def collides(self) -> bool:
+        """Whether any row of the trajectory touches an obstacle."""
+        return bool(self.collisions is not None and self.collisions.any())
+
+
+@dataclasses.dataclass(frozen=True)
+class Path:
+    """A planned path over a trained map.
+
+    Attributes
+    ----------
+    nodes : ndarray of int64, (k,)
+        Node indices from start to goal through the via-points.
+    states : ndarray, (k, D)
+        The nodes' full states, raw units: joint angles of an effector-space
+        request come out here (inverse kinematics by lookup).
+    length : float
+        Length in criterion units (sum of edge costs; hops for ``"hops"``).
+    method, criterion : str
+        How it was planned.
+    energies : ndarray or None
+        Diffusion energies of the path nodes (normalised per sweep; thesis
+        Figures 28-29), ``None`` for other methods.
+    groups : dict
+        Column groups of the states.
+    """
+
+    nodes: np.ndarray
+    states: np.ndarray
+    length: float
+    method: str
+    criterion: str
+    energies: np.ndarray | None
+    groups: dict[str, list[int]]
+
+    def __len__(self) -> int:
+        return int(self.nodes.size)
+
+    def group(self, name: str) -> np.ndarray:
+        """The path's states on one group, ``(k, len(group))``."""
+        if name not in self.groups:
+            raise UnknownGroupError(f"unknown group {name!r}; the map has {sorted(self.groups)}")
+        return self.states[:, self.groups[name]]
+
+    @property
+    def max_jump(self) -> float:
+        """Largest effector displacement between consecutive path nodes."""
+        key = "effector" if "effector" in self.groups else next(iter(self.groups), None)
+        if key is None or len(self) < 2:
+            return 0.0
+        return float(np.linalg.norm(np.diff(self.group(key), axis=0), axis=1).max())
+
+    def trajectory(
+        self,
+        robot: Any = None,
+        *,
+        max_step: float | None = None,
+        kind: str = "linear",
+        degrees: bool = False,
+        wrap: Sequence[bool] | None = None,
+        obstacles: Sequence[Any] = (),
+    ) -> Trajectory:
+        """Densify the path in joint space.
+
+        Parameters
+        ----------
+        robot : DHRobot, optional
+            Computes effector positions (and so ``max_jump``) and collision
+            checks; its joint limits decide which joints wrap.
+        max_step : float, optional
+            Largest change of any joint between consecutive rows (the angle
+            units of the data). Default: 2 degrees.
+        kind : {"linear", "cubic"}
+            Linear interpolation, or a smooth cubic (Catmull-Rom) through the
+            nodes.
+        degrees : bool
+            Whether the data's angles are in degrees.
+        wrap : sequence of bool, optional
+            Per joint, whether it goes the shorter way round the circle.
+            Default: joints whose node values span (nearly) the whole circle
+            (at least 350 degrees) and, with a robot, whose limits allow it.
+        obstacles : sequence of obstacles
+            Checked along the densified trajectory (needs ``robot``).
+        """
+        if "angles" not in self.groups:
+            raise UnknownGroupError("the map has no 'angles' group: no joint trajectory")
+        if kind not in ("linear", "cubic"):
+            raise InvalidParameterError(f"invalid parameter kind = {kind!r}: 'linear' or 'cubic'")
+        full = 360.0 if degrees else 2 * np.pi
+        step = (2.0 if degrees else np.radians(2.0)) if max_step is None else float(max_step)
+        if not (np.isfinite(step) and step > 0):
+            raise InvalidParameterError(f"invalid parameter max_step = {max_step}: a finite number > 0")
+        q_nodes = self.group("angles")
+        n_joints = q_nodes.shape[1]
+        if wrap is None:
+            span = q_nodes.max(axis=0) - q_nodes.min(axis=0) if len(self) else np.zeros(n_joints)
+            wrap_mask = span >= full * 350 / 360
+            if robot is not None:
+                lim = np.asarray(robot.qlim, dtype=float)[:n_joints]
+                lim_span = lim[:, 1] - lim[:, 0]
+                if degrees:
+                    lim_span = np.degrees(lim_span)
+                wrap_mask &= lim_span >= full * (1 - 1e-9)
+        else:
+            wrap_mask = np.asarray(wrap, dtype=bool)
+            if wrap_mask.shape != (n_joints,):
+                raise InvalidParameterError(f"wrap has {wrap_mask.size} entries, the map has {n_joints} joints")
+        # Unwrap the wrapping joints so consecutive nodes differ by less than half a turn.
+        q = q_nodes.copy()
+        if len(self) > 1 and wrap_mask.any():
+            d = np.diff(q[:, wrap_mask], axis=0)
+            d = (d + full / 2) % full - full / 2
+            q[1:, wrap_mask] = q[0, wrap_mask] + np.cumsum(d, axis=0)
+        dense, node_rows = _densify(q, step, kind)
+        if wrap_mask.any():
+            lo = q_nodes[:, wrap_mask].min(axis=0)
+            dense[:, wrap_mask] = (dense[:, wrap_mask] - lo) % full + lo
+        effector = None
+        collisions = None
+        if robot is not None:
+            q_rad = np.radians(dense) if degrees else dense
+            pose = robot.fk(_full_q(q_rad, robot.dof))
+            dims = 2 if len(self.groups.get("effector", [0, 0, 0])) == 2 else 3
+            effector = pose[:, :dims, 3]
+            jumps = np.linalg.norm(np.diff(effector, axis=0), axis=1)
+            max_jump = float(jumps.max()) if jumps.size else 0.0
+            if obstacles:
+                from stragen.obstacles import collides
+
+                collisions = collides(robot, _full_q(q_rad, robot.dof), list(obstacles))
+        else:
+            if obstacles:
+                raise InvalidParameterError("obstacles need a robot to check the trajectory against")
+            max_jump = self.max_jump
+        return Trajectory(dense, node_rows, effector, max_jump, collisions)
+
+
+def _full_q(q: np.ndarray, dof: int) -> np.ndarray:
+    """Pad joint rows with zeros up to the robot's dof (wrist joints at 0)."""
+    if q.shape[1] >= dof:
+        return q[:, :dof]
+    return np.hstack([q, np.zeros((q.shape[0], dof - q.shape[1]))])
+
+
+def _densify(q: np.ndarray, step: float, kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """Rows between consecutive nodes so no joint moves more than ``step``."""
+    if len(q) < 2:
+        return q.copy(), np.zeros(len(q), dtype=np.int64)
+    seg = np.abs(np.diff(q, axis=0)).max(axis=1)
+    pieces = np.maximum(np.ceil(seg / step).astype(np.int64), 1)
+    node_rows = np.concatenate([[0], np.cumsum(pieces)])
+    seg_of = np.repeat(np.arange(len(pieces)), pieces)
+    t = (np.arange(pieces.sum()) - node_rows[seg_of]) / pieces[seg_of]
+    p0, p1 = q[seg_of], q[seg_of + 1]
+    if kind == "linear":
+        inner = p0 + (p1 - p0) * t[:, None]
+    else:
+        # Catmull-Rom tangents (end tangents one-sided): passes through the nodes.
+        m = np.empty_like(q)
+        m[1:-1] = (q[2:] - q[:-2]) / 2
+        m[0], m[-1] = q[1] - q[0], q[-1] - q[-2]
+        t1 = t[:, None]
+        h00, h10 = 2 * t1**3 - 3 * t1**2 + 1, t1**3 - 2 * t1**2 + t1
+        h01, h11 = -2 * t1**3 + 3 * t1**2, t1**3 - t1**2
+        inner = h00 * p0 + h10 * m[seg_of] + h01 * p1 + h11 * m[seg_of + 1]
+        # A cubic may overshoot the step bound slightly: refine where it does.
+        over = np.abs(np.diff(np.vstack([inner, q[-1:]]), axis=0)).max() > step * (1 + 1e-9)
+        if over:
+            finer, rows = _densify(np.vstack([inner, q[-1:]]), step, "linear")
+            return finer, rows[node_rows]
+    return np.vstack([inner, q[-1:]]), node_rows
+
+
+def make_path(net: Any, raw: dict[str, Any], method: str, criterion: str) -> Path:
+    """A :class:`Path` from the core's result dict."""
+    nodes = np.asarray(raw["nodes"], dtype=np.int64)
+    return Path(
+        nodes=nodes,
+        states=net.nodes[nodes],
+        length=float(raw["length"]),
+        method=method,
+        criterion=criterion,
+        energies=raw["energies"],
+        groups=net.groups,
+    )
+
+
+def _targets(values: Any) -> list[Any]:
+    """A list of targets from a 2-D array of states or a list of targets."""
+    if isinstance(values, np.ndarray) and values.ndim == 2:
+        return list(values)
+    return list(values)
+
+
+def plan_many(
+    net: Any,
+    starts: Any,
+    goals: Any,
+    *,
+    method: str = "diffusion",
+    criterion: str | None = None,
+    errors: str = "raise",
+) -> list[Path | None]:
+    """Plan many start/goal pairs at once, in parallel (the GIL is released).
+
+    ``starts`` and ``goals`` are ``(n, D)`` arrays of states or lists of
+    targets (node ids, states, ``{group: values}`` dicts). With
+    ``errors="none"`` a failed pair (e.g. start and goal in different
+    components) gives ``None``; with ``"raise"`` (default) the first failure
+    raises.
+    """
+    if errors not in ("raise", "none"):
+        raise InvalidParameterError(f"invalid parameter errors = {errors!r}: 'raise' or 'none'")
+    criterion = net._default_criterion() if criterion is None else criterion
+    results = net._model.plan_many(_targets(starts), _targets(goals), method, criterion)
+    out: list[Path | None] = []
+    for k, r in enumerate(results):
+        if isinstance(r, str):
+            if errors == "raise":
+                from stragen.exceptions import UnreachableError
+
+                raise UnreachableError(f"pair {k}: {r}")
+            out.append(None)
+        else:
+            out.append(make_path(net, r, method, criterion))
+    return out

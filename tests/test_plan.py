@@ -1,0 +1,203 @@
+"""Planning over trained maps: diffusion, Dijkstra, A*, via-points, batches,
+pattern completion, trajectories, obstacles and errors."""
+
+import threading
+
+import networkx as nx
+import numpy as np
+import pytest
+
+import stragen
+from stragen.exceptions import UnreachableError
+from stragen.obstacles import Disc, collides
+
+
+@pytest.fixture(scope="module")
+def two_link_net():
+    ds = stragen.datasets.two_link(seed=0)
+    return ds, stragen.Stragen(seed=0).fit(ds, 20_000)
+
+
+def graph_of(net, group="effector"):
+    g = nx.Graph()
+    g.add_nodes_from(range(net.n_nodes))
+    pts = net.nodes[:, net.groups[group]]
+    for a, b in net.edges.tolist():
+        g.add_edge(a, b, weight=float(np.linalg.norm(pts[a] - pts[b])))
+    return g
+
+
+def assert_walk(g, nodes):
+    assert len(set(nodes.tolist())) == len(nodes), "no node visited twice"
+    for a, b in zip(nodes[:-1], nodes[1:]):
+        assert g.has_edge(int(a), int(b)), "consecutive nodes share an edge"
+
+
+def test_diffusion_is_a_shortest_path_in_hops(two_link_net):
+    ds, net = two_link_net
+    g = graph_of(net)
+    rng = np.random.default_rng(0)
+    for a, b in rng.integers(0, net.n_nodes, size=(30, 2)):
+        p = net.plan(int(a), int(b), method="diffusion")
+        assert p.nodes[0] == a and p.nodes[-1] == b
+        assert_walk(g, p.nodes)
+        assert len(p) - 1 == nx.shortest_path_length(g, int(a), int(b))
+        assert p.energies.shape == p.nodes.shape and p.energies[-1] == 1.0
+
+
+def test_dijkstra_and_astar_lengths_equal_networkx(two_link_net):
+    ds, net = two_link_net
+    g = graph_of(net)
+    rng = np.random.default_rng(1)
+    for a, b in rng.integers(0, net.n_nodes, size=(30, 2)):
+        want = nx.dijkstra_path_length(g, int(a), int(b))
+        for method in ("dijkstra", "astar"):
+            p = net.plan(int(a), int(b), method=method, criterion="effector")
+            assert_walk(g, p.nodes)
+            assert p.length == pytest.approx(want, rel=1e-12, abs=1e-12)
+    hops = net.plan(0, net.n_nodes - 1, method="dijkstra", criterion="hops")
+    assert hops.length == nx.shortest_path_length(g, 0, net.n_nodes - 1)
+
+
+def test_other_criteria_measure_their_group(two_link_net):
+    ds, net = two_link_net
+    g = graph_of(net, "angles")
+    p = net.plan(3, 200, method="dijkstra", criterion="angles")
+    assert p.length == pytest.approx(nx.dijkstra_path_length(g, 3, 200), rel=1e-12)
+    with pytest.raises(ValueError, match="torques"):
+        net.plan(3, 200, criterion="torques")
+
+
+def test_via_points_in_order(two_link_net):
+    ds, net = two_link_net
+    via = [40, 300, 120]
+    p = net.plan(5, 250, via=via, method="dijkstra")
+    pos = [int(np.nonzero(p.nodes == v)[0][0]) for v in via]
+    assert pos == sorted(pos) and p.nodes[0] == 5 and p.nodes[-1] == 250
+    g = graph_of(net)
+    stops = [5, *via, 250]
+    want = sum(nx.dijkstra_path_length(g, a, b) for a, b in zip(stops[:-1], stops[1:]))
+    assert p.length == pytest.approx(want, rel=1e-12)
+
+
+def test_pattern_completion_picks_nearest_node(two_link_net):
+    ds, net = two_link_net
+    target = np.array([1.0, 2.5])
+    node = net.nearest_node({"effector": target})
+    eff = net.nodes[:, net.groups["effector"]]
+    assert node == int(np.argmin(np.linalg.norm(eff - target, axis=1)))
+    p = net.plan({"effector": [3.0, 0.0]}, {"effector": target})
+    assert p.nodes[-1] == node
+    # A full state resolves on the neighbourhood group.
+    assert net.nearest_node(net.nodes[17]) == 17
+
+
+def test_inverse_kinematics_by_lookup():
+    """With the neighbourhood on elbow and effector positions (thesis Table 6)
+    each node's angles agree with its positions, so an effector-space request
+    yields joint angles. (With the effector alone a node averages elbow-up and
+    elbow-down samples and its angles need not match: see the README.)"""
+    ds = stragen.datasets.two_link(seed=0)
+    groups = dict(ds.groups, positions=ds.groups["elbow"] + ds.groups["effector"])
+    net = stragen.Stragen(neighborhood="positions", activity=["elbow", "effector"], seed=0)
+    net.fit(ds.data, 20_000, groups=groups)
+    robot = stragen.robots.TwoLink()
+    fk = robot.fk(net.nodes[:, groups["angles"]])[:, :2, 3]
+    err = np.linalg.norm(fk - net.nodes[:, groups["effector"]], axis=1)
+    assert np.mean(err < 0.05) > 0.95
+    p = net.plan({"effector": [3.0, 0.5]}, {"effector": [-1.0, 2.5]}, method="dijkstra")
+    fk = robot.fk(p.group("angles"))[:, :2, 3]
+    assert np.median(np.linalg.norm(fk - p.group("effector"), axis=1)) < 0.05
+
+
+def test_trajectory_is_dense_and_wraps_theta1(two_link_net):
+    ds, net = two_link_net
+    p = net.plan({"effector": [3.4, -0.3]}, {"effector": [3.4, 0.3]}, method="dijkstra")
+    traj = p.trajectory(stragen.robots.TwoLink(), max_step=np.radians(1.0))
+    steps = np.abs(np.diff(traj.q, axis=0))
+    # theta1 goes the short way round: no step of almost a full turn.
+    assert steps.max() <= np.radians(1.0) + 1e-9
+    # The densified rows pass through the path's nodes (modulo a full turn).
+    diff = (traj.q[traj.node_rows] - p.group("angles") + np.pi) % (2 * np.pi) - np.pi
+    assert np.abs(diff).max() < 1e-9
+    assert traj.effector.shape == (len(traj.q), 2) and traj.max_jump < 0.1
+    cubic = p.trajectory(stragen.robots.TwoLink(), kind="cubic", max_step=np.radians(1.0))
+    assert np.abs(np.diff(cubic.q, axis=0)).max() <= np.radians(1.0) + 1e-9
+
+
+def test_unreachable_goal_is_an_error_not_a_hang():
+    rng = np.random.default_rng(3)
+    blobs = np.vstack([rng.normal(0, 0.05, (300, 2)), rng.normal(50, 0.05, (300, 2))])
+    net = stragen.GNG(seed=0).fit(blobs, 5000, groups={"effector": [0, 1]})
+    g = graph_of(net)
+    comps = list(nx.connected_components(g))
+    assert len(comps) >= 2
+    a, b = min(comps[0]), min(comps[1])
+    for method in ("diffusion", "dijkstra", "astar", "bfs"):
+        with pytest.raises(UnreachableError, match="different components"):
+            net.plan(a, b, method=method)
+    paths = stragen.plan_many(net, [a, a], [b, a], errors="none")
+    assert paths[0] is None and paths[1] is not None and len(paths[1]) == 1
+
+
+def test_plan_many_equals_serial(two_link_net):
+    ds, net = two_link_net
+    rng = np.random.default_rng(4)
+    starts = ds.data[rng.integers(0, len(ds.data), 64)]
+    goals = ds.data[rng.integers(0, len(ds.data), 64)]
+    many = stragen.plan_many(net, starts, goals, method="dijkstra")
+    for s, g, p in zip(starts, goals, many):
+        q = net.plan(s, g, method="dijkstra")
+        assert np.array_equal(p.nodes, q.nodes) and p.length == q.length
+
+
+def test_concurrent_plans_from_threads(two_link_net):
+    ds, net = two_link_net
+    pairs = [(int(a), int(b)) for a, b in np.random.default_rng(5).integers(0, net.n_nodes, (40, 2))]
+    serial = [net.plan(a, b, method="diffusion").nodes.tolist() for a, b in pairs]
+    results: dict[int, list] = {}
+
+    def work(k):
+        results[k] = [net.plan(a, b, method="diffusion").nodes.tolist() for a, b in pairs]
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(results[k] == serial for k in range(4))
+
+
+def test_planning_around_an_obstacle():
+    robot = stragen.robots.TwoLink()
+    disc = Disc((2.0, 1.5), 0.5)
+    ds = stragen.datasets.two_link(seed=0, obstacles=[disc])
+    net = stragen.Stragen(seed=0).fit(ds, 20_000)
+    p = net.plan({"effector": [3.3, 0.5]}, {"effector": [0.5, 3.3]}, method="dijkstra")
+    # Every node on the path comes from a free sample, moved a little at most.
+    assert not collides(robot, p.group("angles"), [disc]).any()
+    traj = p.trajectory(robot, obstacles=[disc])
+    assert traj.collisions.shape == (len(traj.q),)
+    # A path through the free-space map seldom cuts the disc; either way the
+    # trajectory reports exactly the rows in collision.
+    assert np.array_equal(traj.collisions, collides(robot, traj.q, [disc]))
+
+
+def test_bad_plan_input(two_link_net):
+    ds, net = two_link_net
+    with pytest.raises(ValueError, match="method"):
+        net.plan(0, 1, method="greedy")
+    with pytest.raises(ValueError, match="wrist"):
+        net.plan({"wrist": [0, 0]}, 1)
+    with pytest.raises(ValueError, match="target state"):
+        net.plan([1.0, 2.0], 1)
+    with pytest.raises(ValueError, match="non-finite"):
+        net.plan({"effector": [np.nan, 1.0]}, 1)
+    with pytest.raises(ValueError, match="effector"):
+        net.plan({"effector": [1.0, 2.0, 3.0]}, 1)
+    with pytest.raises(ValueError, match="node"):
+        net.plan(0, 10**6)
+    with pytest.raises(ValueError, match="fit"):
+        stragen.Stragen().plan(0, 1)
+    with pytest.raises(ValueError):
+        stragen.plan_many(net, [0, 1], [2], method="dijkstra")
