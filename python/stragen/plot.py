@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 from stragen.datasets import Dataset
 from stragen.exceptions import LayoutError, UnknownGroupError
 
-__all__ = ["scatter", "dataset_figure", "network", "history", "thesis_figures"]
+__all__ = ["scatter", "dataset_figure", "network", "history", "path", "energies", "arm", "thesis_figures"]
 
 
 def _figure_and_axes(ax: Axes | None, three_d: bool) -> tuple[Figure, Axes]:
@@ -193,6 +193,61 @@ def history(
     return fig
 
 
+def path(
+    net: Any,
+    planned: Any,
+    group: str = "effector",
+    ax: Axes | None = None,
+    *,
+    data: Dataset | None = None,
+    title: str | None = None,
+) -> Figure:
+    """Draw a planned path on its map (thesis Figures 30-33): the map faintly,
+    the path in black, the start in white and the goal in red."""
+    cols = net.groups.get(group)
+    if cols is None:
+        raise UnknownGroupError(f"unknown group {group!r}; the map has {sorted(net.groups)}")
+    fig = network(net, group, ax, data=data, title=title or f"{planned.method} path, {len(planned)} nodes, length {planned.length:.3g}")
+    ax = fig.axes[0] if ax is None else ax
+    pts = planned.states[:, cols]
+    ax.plot(*pts.T, color="black", linewidth=2, zorder=4)
+    ax.scatter(*pts[:1].T, s=60, color="white", edgecolors="black", zorder=5, label="start")
+    ax.scatter(*pts[-1:].T, s=60, color="red", edgecolors="black", zorder=5, label="goal")
+    ax.legend(loc="upper right")
+    return fig
+
+
+def energies(planned: Any, ax: Axes | None = None) -> Figure:
+    """Diffusion energies of the path nodes, start to goal, on a log scale
+    (thesis Figures 28-29: energy grows towards the goal, where it is 1)."""
+    if planned.energies is None:
+        raise ValueError(f"a {planned.method!r} path has no energies; plan with method='diffusion'")
+    fig, ax = _figure_and_axes(ax, False)
+    e = np.asarray(planned.energies)
+    ax.semilogy(np.arange(e.size), np.maximum(e, np.finfo(float).tiny), marker="o")
+    ax.set_xlabel("node along the path (start = 0)")
+    ax.set_ylabel("energy (normalised per sweep)")
+    ax.set_title("Energy diffusion along the path")
+    return fig
+
+
+def arm(robot: Any, q: Any, ax: Axes | None = None, *, every: int = 1, title: str | None = None) -> Figure:
+    """Draw the arm at the configurations ``q`` ``(K, dof)`` (every ``every``-th),
+    2-D for a planar arm and 3-D otherwise, from light to dark along the path."""
+    q = np.atleast_2d(np.asarray(q, dtype=float))[:: max(int(every), 1)]
+    pts = robot.skeleton(q)
+    planar = bool(np.allclose(pts[..., 2], 0.0))
+    fig, ax = _figure_and_axes(ax, not planar)
+    shades = np.linspace(0.25, 1.0, len(pts))
+    for k, chain in enumerate(pts):
+        xyz = chain[:, :2] if planar else chain
+        ax.plot(*xyz.T, color=(0.1, 0.3, 0.8, float(shades[k])), marker="o", markersize=2, linewidth=1)
+    if planar:
+        ax.set_aspect("equal")
+    ax.set_title(title or f"arm at {len(pts)} poses")
+    return fig
+
+
 def thesis_figures(runs: list[Any], out: Any) -> list[str]:
     """Write the thesis's Figures 26, 27 and 34-36 for the given runs into
     folder ``out``; return the file paths."""
@@ -211,14 +266,33 @@ def thesis_figures(runs: list[Any], out: Any) -> list[str]:
         for k, r in enumerate(rs):
             ax = fig.add_subplot(1, len(rs), k + 1, **({"projection": "3d"} if three_d else {}))
             network(r.net, "effector", ax, title=f"{r.model}: {r.nodes} nodes, {r.edges} edges")
-        path = out / f"figure{figno}_{robot}_maps.png"
-        fig.savefig(path, dpi=110)
-        written.append(str(path))
+        file = out / f"figure{figno}_{robot}_maps.png"
+        fig.savefig(file, dpi=110)
+        written.append(str(file))
+    for robot, figno in (("two-link", 30), ("puma560", 31)):
+        rs = [r for r in runs if r.robot == robot and r.model != "STRAGEN off-line" and r.path is not None]
+        if not rs:
+            continue
+        three_d = robot == "puma560"
+        fig = Figure(figsize=(5.0 * len(rs), 4.8), layout="constrained")
+        if three_d:
+            import mpl_toolkits.mplot3d  # noqa: F401
+        for k, r in enumerate(rs):
+            ax = fig.add_subplot(1, len(rs), k + 1, **({"projection": "3d"} if three_d else {}))
+            path(r.net, r.path, "effector", ax, title=f"{r.model}: {len(r.path)} nodes")
+        name = "figure30_two-link_trajectories.png" if robot == "two-link" else "figures31-33_puma560_trajectories.png"
+        fig.savefig(out / name, dpi=110)
+        written.append(str(out / name))
+    stragen_run = next((r for r in runs if r.robot == "two-link" and r.model == "STRAGEN on-line" and r.path is not None), None)
+    if stragen_run is not None:
+        fig = energies(stragen_run.path)
+        fig.savefig(out / "figure28_energies.png", dpi=110)
+        written.append(str(out / "figure28_energies.png"))
     two = {r.model: r.net for r in runs if r.robot == "two-link" and r.model != "STRAGEN off-line"}
     for figno, key in ((34, "validation_error"), (35, "edges"), (36, "nodes")):
         if two:
             fig = history(two, key)
-            path = out / f"figure{figno}_{key}.png"
-            fig.savefig(path, dpi=110)
-            written.append(str(path))
+            file = out / f"figure{figno}_{key}.png"
+            fig.savefig(file, dpi=110)
+            written.append(str(file))
     return written

@@ -42,6 +42,13 @@ THESIS: dict[str, Any] = {
 
 MODELS = ("GNG", "GWR", "STRAGEN on-line", "STRAGEN off-line")
 
+#: Start and goal effector positions of the trajectories of Figures 30-33
+#: (energy diffusion, thesis 7.1.2): across the workspace.
+TRAJECTORY = {
+    "two-link": ([3.2, -0.8], [-2.4, 1.6]),
+    "puma560": ([2.5, -1.5, 2.0], [-1.5, 2.0, 1.0]),
+}
+
 #: STRAGEN's P per robot. The two-link value is the core's default, calibrated
 #: so the on-line map has Table 7's 418 nodes; the PUMA 560 value is
 #: calibrated the same way on the 778 nodes of thesis 7.1.1 (see the README).
@@ -60,6 +67,7 @@ class Run:
     net: Any
     validation_error: float
     seconds: float
+    path: Any = None
 
     @property
     def nodes(self) -> int:
@@ -129,7 +137,12 @@ def train_all(
         seconds = time.perf_counter() - start
         err = net.validation_error(data, iters, group="effector")
         setting = setting.format(**net.params)
-        runs.append(Run(robot, name, seed, setting, schedule[name], net, err, seconds))
+        start_goal = TRAJECTORY[robot]
+        try:
+            path = net.plan({"effector": start_goal[0]}, {"effector": start_goal[1]}, method="diffusion")
+        except ValueError:
+            path = None  # start and goal in different components of this map
+        runs.append(Run(robot, name, seed, setting, schedule[name], net, err, seconds, path))
     return runs
 
 
@@ -202,6 +215,26 @@ def report(runs: list[Run], figures: list[str], quick: bool, seconds: float) -> 
         lines.append(f"| {it} | " + " | ".join(cells) + " |")
     lines.append("")
     table("puma560", THESIS["puma"], "PUMA 560 (thesis 7.1.1)")
+    lines.extend(
+        [
+            "## Trajectories (energy diffusion, thesis 7.1.2; Figures 28-33)",
+            "",
+            "Start and goal effector positions: " + "; ".join(f"{k} {v[0]} -> {v[1]}" for k, v in TRAJECTORY.items()) + ".",
+            "",
+            "| robot | model | nodes on path | effector length | largest node-to-node jump |",
+            "|---|---|---|---|---|",
+        ]
+    )
+    for r in runs:
+        if r.seed != seeds[0]:
+            continue
+        if r.path is None:
+            lines.append(f"| {r.robot} | {r.model} | unreachable | – | – |")
+        else:
+            eff = r.path.group("effector")
+            length = float(np.linalg.norm(np.diff(eff, axis=0), axis=1).sum())
+            lines.append(f"| {r.robot} | {r.model} | {len(r.path)} | {length:.3f} | {r.path.max_jump:.3f} |")
+    lines.append("")
     lines.extend(["## Figures", ""])
     lines.extend(f"![{f}]({f})" for f in figures)
     lines.append("")
