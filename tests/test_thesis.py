@@ -42,3 +42,27 @@ def test_train_command(tmp_path, capsys):
     assert cli.main(["train", str(data), "--groups", "wrist", "--out", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "wrist" in err and "Traceback" not in err
+
+
+def test_plan_and_plot_commands(tmp_path, capsys):
+    data = tmp_path / "two.npz"
+    net = tmp_path / "net.json"
+    assert cli.main(["dataset", "two-link", "--out", str(data)]) == 0
+    assert cli.main(["train", str(data), "--t-max", "5000", "--out", str(net), "--quiet"]) == 0
+    csv = tmp_path / "path.csv"
+    png = tmp_path / "path.png"
+    args = ["plan", str(net), "--start", "3.0,0.5", "--goal=-2,-2", "--via", "effector=0,3"]
+    assert cli.main(args + ["--method", "dijkstra", "--out", str(csv), "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "dijkstra path" in out and png.stat().st_size > 1000
+    rows = csv.read_text().splitlines()
+    assert rows[0].startswith("node,") and len(rows) >= 3
+    assert cli.main(["plan", str(net), "--start", "0", "--goal", "5", "--criterion", "hops", "--quiet"]) == 0
+    assert cli.main(["plot", str(net), "--out", str(tmp_path / "map.png")]) == 0
+    assert cli.main(["plot", str(net), "--out", str(tmp_path / "h.png"), "--history", "nodes"]) == 0
+    # User errors: one line, exit 2.
+    assert cli.main(["plan", str(net), "--start", "abc", "--goal", "1"]) == 2
+    assert cli.main(["plan", str(net), "--start", "0", "--goal", "1", "--criterion", "wrist"]) == 2
+    assert cli.main(["plan", str(data), "--start", "0", "--goal", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("stragen: error:") == 3 and "Traceback" not in err

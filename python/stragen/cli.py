@@ -1,8 +1,8 @@
 """The ``stragen`` command line.
 
 One parser with a subcommand per job; each subcommand is one function
-``_cmd_<name>(args) -> int``: ``dataset``, ``train``, ``thesis`` (``plan``
-and ``plot`` of trained maps will join them).
+``_cmd_<name>(args) -> int``: ``dataset``, ``train``, ``plan``, ``plot``,
+``thesis``.
 
 User errors (bad arguments, invalid parameters, unwritable paths) print one
 line, ``stragen: error: ...``, to stderr and return exit code 2, without a
@@ -114,6 +114,79 @@ def _cmd_train(args: argparse.Namespace) -> int:
     return 0
 
 
+def _target(text: str, groups: dict[str, list[int]]) -> object:
+    """A plan target from the command line: ``N`` (a node), ``x,y[,z]`` (an
+    effector position), ``group=v1,v2,...`` or a full state ``v1,...,vD``."""
+    text = text.strip()
+    group = None
+    if "=" in text:
+        group, text = (part.strip() for part in text.split("=", 1))
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise UsageError(f"bad target {text!r}: expected numbers separated by commas") from None
+    if group is None and len(values) == 1 and "," not in text and values[0].is_integer():
+        return int(values[0])
+    if group is None:
+        if "effector" in groups and len(values) == len(groups["effector"]):
+            group = "effector"
+        else:
+            return values
+    return {group: values}
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    """``stragen plan NET.json --start ... --goal ... [--via ...]``."""
+    import numpy as np
+
+    import stragen
+
+    net = stragen.load(args.net)
+    groups = net.groups
+    path = net.plan(
+        _target(args.start, groups),
+        _target(args.goal, groups),
+        [_target(v, groups) for v in args.via],
+        method=args.method,
+        criterion=args.criterion,
+    )
+    if not args.quiet:
+        print(f"{path.method} path: {len(path)} nodes, length {path.length:.6g} ({path.criterion})")
+        cols = list(groups)
+        print("node," + ",".join(f"{g}" for g in cols))
+        for node, state in zip(path.nodes, path.states):
+            cells = [" ".join(f"{v:.6g}" for v in state[groups[g]]) for g in cols]
+            print(f"{node}," + ",".join(cells))
+    if args.out:
+        header = ",".join(["node"] + [f"c{k}" for k in range(path.states.shape[1])])
+        np.savetxt(args.out, np.column_stack([path.nodes, path.states]), delimiter=",", header=header, comments="")
+    if args.plot:
+        from stragen import plot
+
+        group = args.group or ("effector" if "effector" in groups else next(iter(groups)))
+        plot.path(net, path, group).savefig(args.plot, dpi=150)
+        if not args.quiet:
+            print(f"wrote {args.plot}")
+    return 0
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    """``stragen plot NET.json --out FILE.png [--group G] [--history KEY]``."""
+    import stragen
+    from stragen import plot
+
+    net = stragen.load(args.net)
+    if args.history:
+        fig = plot.history({type(net).__name__: net}, args.history)
+    else:
+        group = args.group or ("effector" if "effector" in net.groups else next(iter(net.groups), "all"))
+        fig = plot.network(net, group)
+    fig.savefig(args.out, dpi=150)
+    if not args.quiet:
+        print(f"wrote {args.out}")
+    return 0
+
+
 def _cmd_thesis(args: argparse.Namespace) -> int:
     """``stragen thesis --out DIR [--seeds N] [--quick]``."""
     from stragen import thesis
@@ -174,6 +247,38 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="NET.json", help="output model file")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     p.set_defaults(handler=_cmd_train)
+
+    p = sub.add_parser(
+        "plan",
+        help="plan a trajectory over a trained map",
+        description=(
+            "Plan from START to GOAL (through VIA points in order) over a map saved by 'stragen train'. "
+            "A target is a node index (N), an effector position (x,y[,z]), group=v1,v2,... or a full state."
+        ),
+    )
+    p.add_argument("net", metavar="NET.json", help="trained model file")
+    p.add_argument("--start", required=True, help="start target")
+    p.add_argument("--goal", required=True, help="goal target")
+    p.add_argument("--via", action="append", default=[], help="via-point target (repeatable, in order)")
+    p.add_argument("--method", choices=("diffusion", "dijkstra", "astar", "bfs"), default="diffusion", help="planner (default diffusion)")
+    p.add_argument("--criterion", default=None, help="edge cost: a group name or 'hops' (default effector)")
+    p.add_argument("--out", metavar="PATH.csv", help="write the path's nodes and states as CSV")
+    p.add_argument("--plot", metavar="FILE.png", help="draw the path on the map")
+    p.add_argument("--group", help="group to draw (default effector)")
+    p.add_argument("--quiet", action="store_true", help="print nothing")
+    p.set_defaults(handler=_cmd_plan)
+
+    p = sub.add_parser(
+        "plot",
+        help="draw a trained map or its training history",
+        description="Draw a map saved by 'stragen train' (nodes and edges on a group) or one history series.",
+    )
+    p.add_argument("net", metavar="NET.json", help="trained model file")
+    p.add_argument("--out", required=True, metavar="FILE.png", help="output image")
+    p.add_argument("--group", help="group to draw (default effector)")
+    p.add_argument("--history", choices=("validation_error", "nodes", "edges"), help="plot this history series instead")
+    p.add_argument("--quiet", action="store_true", help="print nothing")
+    p.set_defaults(handler=_cmd_plot)
 
     p = sub.add_parser(
         "thesis",
