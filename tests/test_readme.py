@@ -14,6 +14,10 @@ def test_readme_tour_runs(tmp_path, monkeypatch):
     namespace: dict = {}
     exec(compile(blocks[0], "README.md", "exec"), namespace)
     net = namespace["net"]
+    # The planning block continues the tour.
+    exec(compile(blocks[1], "README.md", "exec"), namespace)
+    assert len(namespace["paths"]) == 100 and namespace["traj"].q.shape[1] == 2
+    assert (tmp_path / "path.png").exists()
     # The values the tour prints in its comments.
     assert (net.n_nodes, net.n_edges) == (422, 879)
     assert net.nodes.shape == (422, 6)
