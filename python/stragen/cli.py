@@ -137,8 +137,6 @@ def _target(text: str, groups: dict[str, list[int]]) -> object:
 
 def _cmd_plan(args: argparse.Namespace) -> int:
     """``stragen plan NET.json --start ... --goal ... [--via ...]``."""
-    import numpy as np
-
     import stragen
 
     net = stragen.load(args.net)
@@ -158,8 +156,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             cells = [" ".join(f"{v:.6g}" for v in state[groups[g]]) for g in cols]
             print(f"{node}," + ",".join(cells))
     if args.out:
-        header = ",".join(["node"] + [f"c{k}" for k in range(path.states.shape[1])])
-        np.savetxt(args.out, np.column_stack([path.nodes, path.states]), delimiter=",", header=header, comments="")
+        from stragen.interop import path_to_csv
+
+        path_to_csv(net, path, args.out)
     if args.plot:
         from stragen import plot
 

@@ -252,6 +252,24 @@ class _Network:
         """The node a target resolves to (a state, ``{group: values}`` or id)."""
         return self._model.resolve(target)
 
+    def to_networkx(self, *, weight: str | None = "effector") -> Any:
+        """The map as a ``networkx.Graph`` (see :func:`stragen.interop.to_networkx`)."""
+        from stragen.interop import to_networkx
+
+        return to_networkx(self, weight=weight)
+
+    def to_rustworkx(self, *, weight: str | None = "effector") -> Any:
+        """The map as a ``rustworkx.PyGraph`` (needs rustworkx)."""
+        from stragen.interop import to_rustworkx
+
+        return to_rustworkx(self, weight=weight)
+
+    def to_csv(self, folder: str | os.PathLike[str]) -> tuple[Path, Path]:
+        """Write ``nodes.csv`` and ``edges.csv`` into ``folder``."""
+        from stragen.interop import to_csv
+
+        return to_csv(self, folder)
+
     def save(self, path: str | os.PathLike[str]) -> None:
         """Save the model (parameters, layout, normalisation, network, history).
 

@@ -1,0 +1,89 @@
+"""Exporting trained maps and paths: networkx, rustworkx, numpy and CSV."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path as FilePath
+from typing import Any
+
+import numpy as np
+
+__all__ = ["to_networkx", "to_rustworkx", "to_csv", "path_to_csv"]
+
+
+def _node_attrs(net: Any, i: int, nodes: np.ndarray) -> dict[str, Any]:
+    attrs: dict[str, Any] = {"state": nodes[i]}
+    for name, cols in net.groups.items():
+        attrs[name] = nodes[i, cols]
+    return attrs
+
+
+def _edge_lengths(net: Any, criterion: str | None) -> np.ndarray:
+    if criterion is None or criterion == "hops":
+        return np.ones(net.n_edges)
+    cols = net.groups[criterion]
+    pts = net.nodes[:, cols]
+    e = net.edges
+    return np.linalg.norm(pts[e[:, 0]] - pts[e[:, 1]], axis=1)
+
+
+def to_networkx(net: Any, *, weight: str | None = "effector") -> Any:
+    """The map as a ``networkx.Graph``: node attributes ``state`` and one per
+    group; edge attribute ``weight`` = distance on group ``weight`` (1 for
+    ``None`` or ``"hops"``; the effector when the map has one)."""
+    import networkx as nx
+
+    if weight is not None and weight != "hops" and weight not in net.groups:
+        weight = None
+    nodes = net.nodes
+    g = nx.Graph()
+    g.add_nodes_from((i, _node_attrs(net, i, nodes)) for i in range(net.n_nodes))
+    lengths = _edge_lengths(net, weight)
+    g.add_weighted_edges_from((int(a), int(b), float(w)) for (a, b), w in zip(net.edges, lengths))
+    return g
+
+
+def to_rustworkx(net: Any, *, weight: str | None = "effector") -> Any:
+    """The map as a ``rustworkx.PyGraph`` (node payloads: the attribute dicts
+    of :func:`to_networkx`; edge payloads: the weights). Needs rustworkx."""
+    try:
+        import rustworkx as rx
+    except ImportError:
+        raise ImportError("to_rustworkx needs rustworkx: pip install rustworkx") from None
+    if weight is not None and weight != "hops" and weight not in net.groups:
+        weight = None
+    nodes = net.nodes
+    g = rx.PyGraph()
+    g.add_nodes_from([_node_attrs(net, i, nodes) for i in range(net.n_nodes)])
+    lengths = _edge_lengths(net, weight)
+    g.add_edges_from([(int(a), int(b), float(w)) for (a, b), w in zip(net.edges, lengths)])
+    return g
+
+
+def _columns(net: Any) -> list[str]:
+    names = [f"c{k}" for k in range(net.nodes.shape[1])]
+    for group, cols in net.groups.items():
+        for j, c in enumerate(cols):
+            names[c] = f"{group}_{j}" if names[c].startswith("c") else names[c]
+    return names
+
+
+def to_csv(net: Any, folder: str | os.PathLike[str]) -> tuple[FilePath, FilePath]:
+    """Write ``nodes.csv`` (id and state columns, named by group) and
+    ``edges.csv`` (a, b) into ``folder``; return both paths."""
+    folder = FilePath(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    nodes_file, edges_file = folder / "nodes.csv", folder / "edges.csv"
+    header = ",".join(["id", *_columns(net)])
+    ids = np.arange(net.n_nodes)[:, None]
+    np.savetxt(nodes_file, np.hstack([ids, net.nodes]), delimiter=",", header=header, comments="", fmt="%.17g")
+    np.savetxt(edges_file, net.edges, delimiter=",", header="a,b", comments="", fmt="%d")
+    return nodes_file, edges_file
+
+
+def path_to_csv(net: Any, path: Any, file: str | os.PathLike[str]) -> FilePath:
+    """Write a planned path as CSV: node id then the state columns."""
+    file = FilePath(file)
+    header = ",".join(["node", *_columns(net)])
+    np.savetxt(file, np.column_stack([path.nodes, path.states]), delimiter=",", header=header, comments="", fmt="%.17g")
+    return file
