@@ -59,7 +59,16 @@ def _cmd_dataset(args: argparse.Namespace) -> int:
     """``stragen dataset two-link|puma560 --seed N --out FILE [--plot PNG]``."""
     from stragen import datasets
 
-    if args.robot == "two-link":
+    if args.robot_file is not None:
+        from stragen.robots import load_robot
+
+        if args.robot != "file":
+            raise UsageError("with --robot FILE, name the dataset 'file': stragen dataset file --robot FILE --n N")
+        robot = load_robot(args.robot_file)
+        ds = datasets.uniform(robot, args.n, seed=args.seed, degrees=args.degrees)
+    elif args.robot == "file":
+        raise UsageError("dataset 'file' needs --robot FILE (a DH table in JSON or TOML)")
+    elif args.robot == "two-link":
         if args.min_dist is not None:
             raise UsageError("--min-dist applies to puma560 only")
         ds = datasets.two_link(seed=args.seed, degrees=args.degrees)
@@ -67,13 +76,15 @@ def _cmd_dataset(args: argparse.Namespace) -> int:
         kwargs = {} if args.min_dist is None else {"min_dist": args.min_dist}
         ds = datasets.puma560(seed=args.seed, degrees=args.degrees, **kwargs)
     ds.save(args.out)
-    print(f"wrote {args.out}: {ds.n_rows} rows x {ds.n_columns} columns ({', '.join(ds.groups)})")
+    if not args.quiet:
+        print(f"wrote {args.out}: {ds.n_rows} rows x {ds.n_columns} columns ({', '.join(ds.groups)})")
     if args.plot is not None:
         from stragen import plot
 
         fig = plot.dataset_figure(ds)
         fig.savefig(args.plot, dpi=150)
-        print(f"wrote {args.plot}")
+        if not args.quiet:
+            print(f"wrote {args.plot}")
     return 0
 
 
@@ -212,7 +223,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="generate a thesis dataset (.npz) and optionally plot it",
         description="Generate the two-link (thesis 2.2.3) or PUMA 560 (thesis 2.3.3) dataset.",
     )
-    p.add_argument("robot", choices=_ROBOTS, help="which dataset")
+    p.add_argument("robot", choices=(*_ROBOTS, "file"), help="which dataset ('file': uniform samples of --robot FILE)")
+    p.add_argument("--robot", dest="robot_file", metavar="FILE", help="a DH table in JSON or TOML (see stragen.robots.load_robot)")
+    p.add_argument("--n", type=_non_negative_int, default=10_000, help="rows for a --robot FILE dataset (default 10000)")
+    p.add_argument("--quiet", action="store_true", help="print nothing")
     p.add_argument("--seed", type=_non_negative_int, default=0, help="random seed (default 0)")
     p.add_argument("--out", required=True, metavar="FILE.npz", help="output file")
     p.add_argument("--plot", metavar="FILE.png", help="also write a scatter plot of the effector positions")

@@ -39,8 +39,10 @@ these segments, and the static gravity torques
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
@@ -49,6 +51,7 @@ import numpy.typing as npt
 from stragen.exceptions import InvalidParameterError, NonFiniteError, ShapeError
 
 __all__ = [
+    "load_robot",
     "Link",
     "Landmark",
     "DHRobot",
@@ -1278,3 +1281,75 @@ class Puma560(DHRobot):
             Link(0.0, 0.0, 0.0, qlim=(-266 * deg, 266 * deg)),
         ]
         return cls._preset(rows, convention, "puma560-corke", "m")
+
+
+def load_robot(path: str | os.PathLike[str]) -> DHRobot:
+    """A robot from a DH table in a JSON or TOML file.
+
+    The file holds ``links`` (a list of tables with ``a``, ``alpha``, ``d`` and
+    optionally ``theta_offset``, ``joint`` ("revolute"/"prismatic") and
+    ``qlim`` [low, high]; angles in radians unless ``degrees = true``) and
+    optionally ``convention`` ("standard"/"modified"), ``name``, ``unit`` and
+    ``axes`` ("xyz"/"xy")::
+
+        name = "my arm"
+        convention = "standard"
+        degrees = true
+        [[links]]
+        a = 0.5
+        alpha = 90
+        d = 0.3
+        [[links]]
+        a = 0.4
+        alpha = 0
+        d = 0
+        qlim = [-150, 150]
+
+    Raises
+    ------
+    FileFormatError
+        The file is not valid JSON/TOML or lacks ``links``.
+    InvalidParameterError
+        A link with invalid fields (as :class:`Link`).
+    """
+    import json
+
+    from stragen.exceptions import FileFormatError
+
+    file = Path(path)
+    text = file.read_text(encoding="utf-8")
+    try:
+        if file.suffix.lower() == ".toml":
+            import tomllib
+
+            spec = tomllib.loads(text)
+        else:
+            spec = json.loads(text)
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise FileFormatError(f"corrupt or unsupported file: {file} is not a valid {file.suffix or 'JSON'} robot file ({exc})") from None
+    if not isinstance(spec, dict) or not isinstance(spec.get("links"), list) or not spec["links"]:
+        raise FileFormatError(f"corrupt or unsupported file: {file} has no 'links' list (one table per joint)")
+    known = {"links", "convention", "name", "unit", "axes", "degrees"}
+    unknown = sorted(set(spec) - known)
+    if unknown:
+        raise InvalidParameterError(f"robot file {file}: unknown keys {unknown}; allowed: {sorted(known)}")
+    degrees = bool(spec.get("degrees", False))
+    rows = []
+    for k, link in enumerate(spec["links"]):
+        if not isinstance(link, dict):
+            raise FileFormatError(f"corrupt or unsupported file: {file}: link {k} is not a table")
+        row = dict(link)
+        if degrees:
+            for key in ("alpha", "theta_offset"):
+                if key in row:
+                    row[key] = np.radians(_finite_float(row[key], f"link {k} {key}"))
+            if "qlim" in row and row.get("joint", "revolute") == "revolute":
+                row["qlim"] = np.radians(np.asarray(row["qlim"], dtype=float)).tolist()
+        rows.append(row)
+    return DHRobot(
+        rows,
+        convention=spec.get("convention", "standard"),
+        name=str(spec.get("name", file.stem)),
+        unit=str(spec.get("unit", "m")),
+        axes=str(spec.get("axes", "xyz")),
+    )
