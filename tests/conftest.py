@@ -22,3 +22,18 @@ def two_link_cloud(seed: int = 0) -> tuple[np.ndarray, dict[str, list[int]]]:
 @pytest.fixture(scope="session")
 def cloud():
     return two_link_cloud(0)
+
+
+@pytest.fixture(scope="session")
+def small_net(cloud):
+    import stragen
+
+    data, groups = cloud
+    return stragen.Stragen(seed=0).fit(data, 3000, groups=groups)
+
+
+@pytest.fixture(scope="session")
+def small_model_text(small_net, tmp_path_factory):
+    path = tmp_path_factory.mktemp("model") / "small.json"
+    small_net.save(path)
+    return path.read_text()
