@@ -342,6 +342,105 @@ fn diffusion_over_thousands_of_hops_does_not_underflow() {
     assert!(tr.log10_energies.iter().all(|x| x.is_finite()));
 }
 
+/// A float with an unbounded exponent: `m * 2^e`, `m` in [0.5, 1) or 0.
+#[derive(Clone, Copy)]
+struct Ext {
+    m: f64,
+    e: i64,
+}
+
+impl Ext {
+    const ZERO: Ext = Ext { m: 0.0, e: 0 };
+
+    fn norm(m: f64, e: i64) -> Ext {
+        if m == 0.0 {
+            return Ext::ZERO;
+        }
+        let k = m.abs().log2().floor() as i64 + 1;
+        Ext {
+            m: m * 2f64.powi(-k as i32),
+            e: e + k,
+        }
+    }
+
+    fn add(self, o: Ext) -> Ext {
+        if self.m == 0.0 {
+            return o;
+        }
+        if o.m == 0.0 {
+            return self;
+        }
+        let e = self.e.max(o.e);
+        let scale = |x: Ext| {
+            let d = x.e - e;
+            if d < -1000 {
+                0.0
+            } else {
+                x.m * 2f64.powi(d as i32)
+            }
+        };
+        Ext::norm(scale(self) + scale(o), e)
+    }
+
+    fn log10(self) -> f64 {
+        self.m.log10() + self.e as f64 * std::f64::consts::LOG10_2
+    }
+}
+
+#[test]
+fn long_path_energies_match_an_extended_range_oracle() {
+    // A 3 x 700 grid: about 700 hops, energies near 1e-450, far below f64.
+    let (w, len) = (3, 700);
+    let id = |r: usize, c: usize| c * w + r;
+    let mut edges = Vec::new();
+    for c in 0..len {
+        for r in 0..w {
+            if r + 1 < w {
+                edges.push((id(r, c), id(r + 1, c)));
+            }
+            if c + 1 < len {
+                edges.push((id(r, c), id(r, c + 1)));
+            }
+        }
+    }
+    let n = w * len;
+    let g = CsrGraph::hops(n, &edges).unwrap();
+    let (s, t) = (id(0, 0), id(2, len - 1));
+    let mut planner = Planner::new();
+    let field = planner.energy_field(&g, s, t).unwrap();
+    assert_eq!(Some(field.sweeps), bfs_hops(&g, t)[s]);
+    // Dense synchronous sweeps with unbounded exponents.
+    let mu: Vec<f64> = (0..n)
+        .map(|v| 1.0 / (g.degree(v).unwrap() as f64 + 1.0))
+        .collect();
+    let mut old = vec![Ext::ZERO; n];
+    old[t] = Ext { m: 0.5, e: 1 };
+    for _ in 0..field.sweeps {
+        let mut new = old.clone();
+        for v in (0..n).filter(|&v| v != t) {
+            let sum = g
+                .neighbors(v)
+                .fold(Ext::ZERO, |acc, (j, _)| acc.add(old[j]));
+            new[v] = Ext::norm(sum.m * mu[v], sum.e);
+        }
+        old = new;
+    }
+    let mut deepest = 0.0f64;
+    for v in 0..n {
+        if field.first_sweep[v].is_some() {
+            let (got, want) = (field.log10_energies[v], old[v].log10());
+            assert!((got - want).abs() < 1e-9, "node {v}: {got} vs {want}");
+            deepest = deepest.min(got);
+        } else {
+            assert_eq!(old[v].m, 0.0, "node {v} has energy but was not reached");
+        }
+    }
+    assert!(deepest < -400.0, "{deepest}");
+    let p = planner.diffusion(&g, s, t).unwrap();
+    check_walk(&g, &p, s, t);
+    assert_eq!(p.nodes.len() - 1, field.sweeps);
+}
+
 #[test]
 fn energy_field_levels_are_hop_distances() {
     let g = geometric_graph(500, 2, 3, 9);

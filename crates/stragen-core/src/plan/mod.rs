@@ -10,11 +10,14 @@
 //!   item 10 says (synchronous sweeps, the walk restricted to the previous
 //!   sweep's nodes): a shortest path in hops.
 //! - [`Method::Dijkstra`]: a shortest path in edge cost (bidirectional
-//!   Dijkstra, binary heaps).
+//!   Dijkstra on 4-ary heaps).
 //! - [`Method::AStar`]: the same length as Dijkstra, guided by the Euclidean
 //!   distance to the goal on the cost columns (graphs from
 //!   [`CsrGraph::euclidean`] only).
 //! - [`Method::Bfs`]: a shortest path in hops by breadth-first search.
+//!
+//! The "hops" criterion is a [`CsrGraph::hops`] graph planned with
+//! [`Method::Dijkstra`] or [`Method::Bfs`] (both give the fewest hops).
 //!
 //! [`Planner::plan`] chains legs through ordered via-points (thesis 6.3.2);
 //! [`plan_batch`] runs many queries on all threads. Every path is reported
