@@ -426,13 +426,13 @@ fn long_path_energies_match_an_extended_range_oracle() {
         old = new;
     }
     let mut deepest = 0.0f64;
-    for v in 0..n {
+    for (v, oracle) in old.iter().enumerate() {
         if field.first_sweep[v].is_some() {
-            let (got, want) = (field.log10_energies[v], old[v].log10());
+            let (got, want) = (field.log10_energies[v], oracle.log10());
             assert!((got - want).abs() < 1e-9, "node {v}: {got} vs {want}");
             deepest = deepest.min(got);
         } else {
-            assert_eq!(old[v].m, 0.0, "node {v} has energy but was not reached");
+            assert_eq!(oracle.m, 0.0, "node {v} has energy but was not reached");
         }
     }
     assert!(deepest < -400.0, "{deepest}");
