@@ -105,7 +105,8 @@ impl Planner {
     }
 
     /// Least-cost leg from `from` to `to` into `leg` by bidirectional
-    /// Dijkstra: the side whose queue has the smaller least key settles next;
+    /// Dijkstra: the side with the shorter queue settles next (measured
+    /// faster than balancing by least key);
     /// every improved label is checked against the other side's label of the
     /// same node for the best meeting; the search stops once the two least
     /// keys add up to at least the best meeting. Ids are valid and in one
@@ -146,7 +147,7 @@ impl Planner {
             if kf + kb >= best {
                 break;
             }
-            let side = usize::from(kf > kb);
+            let side = usize::from(heap.len() > heap_b.len());
             let queue = if side == 0 { &mut *heap } else { &mut *heap_b };
             let Some((_, v)) = queue.pop() else { break };
             let v = v as usize;

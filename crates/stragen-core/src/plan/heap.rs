@@ -20,6 +20,12 @@ pub(super) struct MinHeap {
 }
 
 impl MinHeap {
+    /// Number of entries.
+    #[inline]
+    pub(super) fn len(&self) -> usize {
+        self.keys.len()
+    }
+
     /// Empties the heap, keeping its memory.
     #[inline]
     pub(super) fn clear(&mut self) {
