@@ -50,7 +50,7 @@ pub enum Method {
     /// heuristic: the least total edge cost, as Dijkstra (up to rounding,
     /// about 1e-16 of the length). Needs a graph built by
     /// [`CsrGraph::euclidean`]; on such graphs it is the fastest exact
-    /// least-cost method (about 2.5x fewer nodes settled than Dijkstra).
+    /// least-cost method (about twice as fast as Dijkstra in `benches/plan.rs`).
     AStar,
     /// Breadth-first search: fewest hops.
     Bfs,
