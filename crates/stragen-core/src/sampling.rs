@@ -122,45 +122,37 @@ impl MotorBabbling {
     /// Pool position of the candidate nearest row `prev` (K eta columns).
     #[inline(always)]
     fn pick<const K: usize>(&self, prev: usize, rng: &mut Rng) -> usize {
-        let Some(p) = self.eta[prev * K..].first_chunk::<K>() else {
+        let Some(&p) = self.eta[prev * K..].first_chunk::<K>() else {
             return 0;
         };
-        let m = self.pool.len();
-        let dist = |pos: usize| match self.pool_eta[pos * K..].first_chunk::<K>() {
-            Some(c) => crate::index::sq_dist(c, p),
-            None => f64::INFINITY,
-        };
+        let (pool, _) = self.pool_eta.as_chunks::<K>();
+        let m = pool.len();
         let (mut best_pos, mut best_d) = (0, f64::INFINITY);
+        let mut offer = |pos: usize| {
+            let d = crate::index::sq_dist(&pool[pos], &p);
+            if d < best_d {
+                (best_pos, best_d) = (pos, d);
+            }
+        };
         if m <= self.q {
             // Fewer left than candidates: consider them all.
-            for pos in 0..m {
-                let d = dist(pos);
-                if d < best_d {
-                    (best_pos, best_d) = (pos, d);
-                }
-            }
+            (0..m).for_each(offer);
         } else if m <= u32::MAX as usize {
-            // Two candidates from each 64-bit draw (32-bit multiply-shift;
-            // the bias is below m / 2^32).
-            let mut left = self.q;
-            while left > 0 {
+            // Two candidates from each 64-bit draw, low half first (32-bit
+            // multiply-shift; the bias is below m / 2^32).
+            let m64 = m as u64;
+            for _ in 0..self.q / 2 {
                 let r = rng.next_u64();
-                for half in [r & 0xFFFF_FFFF, r >> 32].into_iter().take(left) {
-                    let pos = ((half * m as u64) >> 32) as usize;
-                    let d = dist(pos);
-                    if d < best_d {
-                        (best_pos, best_d) = (pos, d);
-                    }
-                }
-                left = left.saturating_sub(2);
+                offer((((r & 0xFFFF_FFFF) * m64) >> 32) as usize);
+                offer((((r >> 32) * m64) >> 32) as usize);
+            }
+            if self.q % 2 == 1 {
+                let r = rng.next_u64();
+                offer((((r & 0xFFFF_FFFF) * m64) >> 32) as usize);
             }
         } else {
             for _ in 0..self.q {
-                let pos = below(rng, m);
-                let d = dist(pos);
-                if d < best_d {
-                    (best_pos, best_d) = (pos, d);
-                }
+                offer(below(rng, m));
             }
         }
         best_pos
