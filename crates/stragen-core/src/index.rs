@@ -654,7 +654,7 @@ pub fn min_dist_filter(coords: &[f64], dim: usize, min_dist: f64) -> crate::Resu
     if dim == 0 {
         return Err(crate::StragenError::param("dim", dim, "at least 1 column"));
     }
-    if coords.len() % dim != 0 {
+    if !coords.len().is_multiple_of(dim) {
         return Err(crate::StragenError::Shape {
             what: "points".into(),
             got: format!("{} values", coords.len()),

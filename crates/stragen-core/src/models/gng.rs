@@ -639,7 +639,7 @@ impl Trainer<'_> {
         // Steps 7-8.
         self.ages.age_and_prune(net, s1, p.max_age);
         // Step 9.
-        if t % p.lam == 0 {
+        if t.is_multiple_of(p.lam) {
             self.insert(t);
         }
         // Step 10.

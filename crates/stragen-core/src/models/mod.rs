@@ -26,7 +26,7 @@ impl Data {
     /// least two rows and only finite values.
     pub fn new(raw: Vec<f64>, layout: Layout) -> Result<Data> {
         let dim = layout.dim();
-        if raw.len() % dim != 0 {
+        if !raw.len().is_multiple_of(dim) {
             return Err(StragenError::Shape {
                 what: "data".into(),
                 got: format!("{} values", raw.len()),

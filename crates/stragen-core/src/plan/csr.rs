@@ -304,7 +304,7 @@ fn gather_columns(weights: &[f64], dim: usize, cols: &[usize]) -> Result<Vec<f64
     if dim == 0 {
         return Err(StragenError::param("dim", dim, "at least 1 column"));
     }
-    if weights.len() % dim != 0 {
+    if !weights.len().is_multiple_of(dim) {
         return Err(StragenError::Shape {
             what: "node weights".into(),
             got: format!("{} values", weights.len()),
