@@ -71,10 +71,12 @@ class Run:
 
     @property
     def nodes(self) -> int:
+        """Number of nodes of the trained map."""
         return self.net.n_nodes
 
     @property
     def edges(self) -> int:
+        """Number of edges of the trained map."""
         return self.net.n_edges
 
 

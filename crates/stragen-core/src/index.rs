@@ -10,7 +10,7 @@
 
 /// Below this many points the brute-force scan wins (measured with
 /// `cargo bench --bench index`; see the README).
-pub const GRID_MIN_POINTS: usize = 48;
+pub const GRID_MIN_POINTS: usize = 64;
 /// Above this many columns a grid pays 3^d cells a ring; scan instead.
 pub const GRID_MAX_DIM: usize = 4;
 /// Target number of points per grid cell (1 measured fastest on the two-link

@@ -4,6 +4,8 @@
 //! Pure Rust, no Python. The Python package `stragen` wraps this crate through
 //! the `stragen-py` binding crate.
 
+#![warn(missing_docs)]
+
 pub mod error;
 pub mod graph;
 pub mod index;
