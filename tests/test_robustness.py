@@ -137,3 +137,19 @@ print(stragen.Stragen(seed=0, history_every=0).fit(ds, 1000).n_nodes > 2)
     assert out.returncode == 0, out.stderr
     lines = out.stdout.split()
     assert lines[0] == "interrupted" and lines[-1] == "True"
+
+
+def test_huge_or_extreme_inputs_are_refused_or_bounded(cloud):
+    import pytest
+
+    data, groups = cloud
+    with pytest.raises(ValueError, match="history_samples"):
+        stragen.Stragen(history_samples=10**12)
+    extreme = np.array([[-1.7e308, 0.0], [1.7e308, 0.0], [0.0, 1.0]])
+    with pytest.raises(ValueError, match="column 0"):
+        stragen.Stragen().fit(extreme, 10, groups={"effector": [0, 1]})
+    with pytest.raises(ValueError, match="column 0"):
+        stragen.GNG(features=["effector"]).fit(extreme, 10, groups={"effector": [0, 1]})
+    # Validation streams its samples: a large count needs no large buffer.
+    small = stragen.Stragen(history_every=0).fit(data, 500, groups=groups)
+    assert small.validation_error(data, 200_000) > 0

@@ -178,7 +178,11 @@ impl Grid {
         } else {
             1.0
         };
-        loop {
+        if extent.iter().any(|e| !e.is_finite()) {
+            // A box wider than f64 can measure: one cell, a plain scan.
+            cell = f64::INFINITY;
+        }
+        while cell.is_finite() {
             let total = extent
                 .iter()
                 .map(|e| (e / cell).floor() + 1.0)
@@ -802,6 +806,18 @@ mod tests {
             assert_eq!(fast.nearest_two(&p), slow.nearest_two(&p), "step {step}");
         }
         assert!(fast.uses_grid());
+    }
+
+    #[test]
+    fn extreme_coordinates_do_not_hang() {
+        // The box's extent overflows to infinity: one cell, still exact.
+        let pts = [-1.7e308, 0.0, 1.7e308, 0.0, 0.0, 1.0];
+        let grid = Grid::build(&pts, 2);
+        assert_eq!(
+            grid.nearest_two(&pts, &[1.0, 1.0]),
+            brute_nearest_two(&pts, 2, &[1.0, 1.0])
+        );
+        assert_eq!(min_dist_filter(&pts, 2, 0.5).unwrap(), vec![0, 1, 2]);
     }
 
     #[test]

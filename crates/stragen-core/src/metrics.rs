@@ -8,6 +8,10 @@ use crate::sampling::{rng, MotorBabbling};
 use crate::{Result, StragenError};
 use serde::{Deserialize, Serialize};
 
+/// Largest number of validation samples a history record may use (their rows
+/// are drawn once and kept).
+pub const MAX_HISTORY_SAMPLES: usize = 10_000_000;
+
 /// Validation error in raw units of the group and in normalised units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Validation {
@@ -112,16 +116,22 @@ pub fn validation_error(
     if q == 0 {
         return Err(StragenError::param("q", 0, "at least 1"));
     }
-    let rows = babbling_rows(data_raw, dim, cols, iterations, q, seed);
-    let raw = mean_nearest_distance(nodes_raw, data_raw, dim, cols, &rows);
+    // Stream the draws in blocks: any number of iterations in bounded memory.
     let scale = MinMax::fit(data_raw, dim);
-    let normalized = mean_nearest_distance(
-        &scale.forward(nodes_raw),
-        &scale.forward(data_raw),
-        dim,
-        cols,
-        &rows,
-    );
+    let (nodes_norm, data_norm) = (scale.forward(nodes_raw), scale.forward(data_raw));
+    let mut mb = MotorBabbling::new(select_cols(data_raw, dim, cols), cols.len(), q);
+    let mut r = rng(seed);
+    let (mut raw, mut normalized) = (0.0, 0.0);
+    let mut rows = Vec::with_capacity(iterations.min(1 << 16));
+    let mut left = iterations;
+    while left > 0 {
+        rows.clear();
+        rows.extend((0..left.min(1 << 16)).map(|_| mb.next(&mut r)));
+        left -= rows.len();
+        let share = rows.len() as f64 / iterations as f64;
+        raw += share * mean_nearest_distance(nodes_raw, data_raw, dim, cols, &rows);
+        normalized += share * mean_nearest_distance(&nodes_norm, &data_norm, dim, cols, &rows);
+    }
     Ok(Validation { raw, normalized })
 }
 

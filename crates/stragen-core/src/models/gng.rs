@@ -166,6 +166,13 @@ pub(crate) fn check_common(
     if history_every > 0 && history_samples == 0 {
         return Err(StragenError::param("history_samples", 0, "at least 1"));
     }
+    if history_samples > crate::metrics::MAX_HISTORY_SAMPLES {
+        return Err(StragenError::param(
+            "history_samples",
+            history_samples,
+            "at most 10000000 (the validation stream is kept in memory)",
+        ));
+    }
     Ok(())
 }
 

@@ -40,6 +40,14 @@ impl Data {
             )));
         }
         check_finite("data", &raw, dim)?;
+        let (lo, hi) = crate::index::bounding_box(&raw, dim);
+        if let Some(c) = (0..dim).find(|&c| !(hi[c] - lo[c]).is_finite()) {
+            return Err(StragenError::param(
+                "data",
+                format!("column {c} spanning {:e} to {:e}", lo[c], hi[c]),
+                "columns whose range (max - min) is a finite float",
+            ));
+        }
         Ok(Data { raw, n, layout })
     }
 

@@ -111,6 +111,13 @@ impl StragenParams {
         if self.history_every > 0 && self.history_samples == 0 {
             return Err(StragenError::param("history_samples", 0, "at least 1"));
         }
+        if self.history_samples > crate::metrics::MAX_HISTORY_SAMPLES {
+            return Err(StragenError::param(
+                "history_samples",
+                self.history_samples,
+                "at most 10000000 (the validation stream is kept in memory)",
+            ));
+        }
         if !(self.omega.is_finite() && self.omega >= 0.0) {
             return Err(StragenError::param(
                 "omega",
