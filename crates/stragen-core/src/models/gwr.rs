@@ -134,9 +134,9 @@ impl GwrParams {
             return Err(StragenError::param("max_age", self.max_age, "at least 1"));
         }
         if !(self.a_t > 0.0 && self.a_t < 1.0) {
-            return Err(StragenError::param("a_t", self.a_t, "in (0, 1)"));
+            return Err(StragenError::param("a_T", self.a_t, "in (0, 1)"));
         }
-        positive("h_t", self.h_t)?;
+        positive("h_T", self.h_t)?;
         positive("h0", self.h0)?;
         if !(self.s.is_finite() && self.s >= 0.0) {
             return Err(StragenError::param("s", self.s, "a finite number >= 0"));
@@ -535,16 +535,16 @@ mod tests {
             ("eps_n", GwrParams { eps_n: 0.5, ..d() }),
             ("eps_n", GwrParams { eps_n: -0.1, ..d() }),
             ("max_age", GwrParams { max_age: 0, ..d() }),
-            ("a_t", GwrParams { a_t: 0.0, ..d() }),
-            ("a_t", GwrParams { a_t: 1.0, ..d() }),
+            ("a_T", GwrParams { a_t: 0.0, ..d() }),
+            ("a_T", GwrParams { a_t: 1.0, ..d() }),
             (
-                "a_t",
+                "a_T",
                 GwrParams {
                     a_t: f64::NAN,
                     ..d()
                 },
             ),
-            ("h_t", GwrParams { h_t: 0.0, ..d() }),
+            ("h_T", GwrParams { h_t: 0.0, ..d() }),
             ("h0", GwrParams { h0: -1.0, ..d() }),
             (
                 "h0",
