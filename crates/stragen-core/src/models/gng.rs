@@ -450,7 +450,6 @@ impl Decay {
 pub struct GngModel {
     params: GngParams,
     state: Option<State>,
-    empty_history: History,
 }
 
 impl GngModel {
@@ -460,7 +459,6 @@ impl GngModel {
         Ok(GngModel {
             params,
             state: None,
-            empty_history: History::default(),
         })
     }
 
@@ -517,25 +515,8 @@ impl Learner for GngModel {
         Ok(())
     }
 
-    fn network(&self) -> Option<&Network> {
-        self.state.as_ref().map(|s| &s.network)
-    }
-
-    fn nodes_raw(&self) -> Vec<f64> {
-        self.state
-            .as_ref()
-            .map(|s| s.scale.inverse(s.network.all_weights()))
-            .unwrap_or_default()
-    }
-
-    fn layout(&self) -> Option<&Layout> {
-        self.state.as_ref().map(|s| &s.layout)
-    }
-
-    fn history(&self) -> &History {
-        self.state
-            .as_ref()
-            .map_or(&self.empty_history, |s| &s.history)
+    fn trained(&self) -> Option<&State> {
+        self.state.as_ref()
     }
 }
 

@@ -162,7 +162,6 @@ pub fn firing_step(h: f64, h0: f64, s: f64, alpha: f64, tau: f64) -> f64 {
 pub struct GwrModel {
     params: GwrParams,
     state: Option<State>,
-    empty_history: History,
 }
 
 impl GwrModel {
@@ -172,7 +171,6 @@ impl GwrModel {
         Ok(GwrModel {
             params,
             state: None,
-            empty_history: History::default(),
         })
     }
 
@@ -219,25 +217,8 @@ impl Learner for GwrModel {
         Ok(())
     }
 
-    fn network(&self) -> Option<&Network> {
-        self.state.as_ref().map(|s| &s.network)
-    }
-
-    fn nodes_raw(&self) -> Vec<f64> {
-        self.state
-            .as_ref()
-            .map(|s| s.scale.inverse(s.network.all_weights()))
-            .unwrap_or_default()
-    }
-
-    fn layout(&self) -> Option<&Layout> {
-        self.state.as_ref().map(|s| &s.layout)
-    }
-
-    fn history(&self) -> &History {
-        self.state
-            .as_ref()
-            .map_or(&self.empty_history, |s| &s.history)
+    fn trained(&self) -> Option<&State> {
+        self.state.as_ref()
     }
 }
 

@@ -99,18 +99,40 @@ pub trait Learner {
     /// interruption the model keeps its previous state.
     fn fit(&mut self, data: &Data, t_max: usize, progress: Progress<'_>) -> Result<()>;
 
+    /// The trained state; `None` before `fit`.
+    fn trained(&self) -> Option<&State>;
+
     /// The trained network in the model's own (learning) units; `None` before `fit`.
-    fn network(&self) -> Option<&Network>;
+    fn network(&self) -> Option<&Network> {
+        self.trained().map(|s| &s.network)
+    }
 
     /// Node weights in raw data units, row-major (`n_nodes * dim`).
-    fn nodes_raw(&self) -> Vec<f64>;
+    fn nodes_raw(&self) -> Vec<f64> {
+        self.trained()
+            .map(|s| s.scale.inverse(s.network.all_weights()))
+            .unwrap_or_default()
+    }
 
     /// The layout of the data the model was trained on.
-    fn layout(&self) -> Option<&Layout>;
+    fn layout(&self) -> Option<&Layout> {
+        self.trained().map(|s| &s.layout)
+    }
 
-    /// The training history.
-    fn history(&self) -> &History;
+    /// The training history (empty before `fit`).
+    fn history(&self) -> &History {
+        self.trained().map_or(&EMPTY_HISTORY, |s| &s.history)
+    }
 }
+
+/// The history of a model that has not been trained.
+static EMPTY_HISTORY: History = History {
+    iteration: Vec::new(),
+    nodes: Vec::new(),
+    edges: Vec::new(),
+    validation_error: Vec::new(),
+    capped_at: None,
+};
 
 /// Any of the crate's models, for callers that hold one without knowing
 /// which (the Python binding, persistence).
@@ -136,11 +158,7 @@ impl Model {
 
     /// The trained state, if any.
     pub fn state(&self) -> Option<&State> {
-        match self {
-            Model::Stragen(m) => m.state(),
-            Model::Gng(m) => m.state(),
-            Model::Gwr(m) => m.state(),
-        }
+        self.learner().trained()
     }
 
     /// The map from raw units to the model's learning units, once trained.

@@ -4,7 +4,7 @@
 
 use super::{run_chunked, Data, Learner, Progress, State};
 use crate::graph::Network;
-use crate::layout::{select_cols, Layout};
+use crate::layout::select_cols;
 use crate::metrics::{babbling_rows, mean_nearest_distance, History};
 use crate::normalize::MinMax;
 use crate::prune::prune_offline;
@@ -134,7 +134,6 @@ impl StragenParams {
 pub struct Stragen {
     params: StragenParams,
     state: Option<State>,
-    empty_history: History,
 }
 
 /// One activity subgroup: its columns and insertion distance.
@@ -151,7 +150,6 @@ impl Stragen {
         Ok(Stragen {
             params,
             state: None,
-            empty_history: History::default(),
         })
     }
 
@@ -186,25 +184,8 @@ impl Learner for Stragen {
         Ok(())
     }
 
-    fn network(&self) -> Option<&Network> {
-        self.state.as_ref().map(|s| &s.network)
-    }
-
-    fn nodes_raw(&self) -> Vec<f64> {
-        self.state
-            .as_ref()
-            .map(|s| s.scale.inverse(s.network.all_weights()))
-            .unwrap_or_default()
-    }
-
-    fn layout(&self) -> Option<&Layout> {
-        self.state.as_ref().map(|s| &s.layout)
-    }
-
-    fn history(&self) -> &History {
-        self.state
-            .as_ref()
-            .map_or(&self.empty_history, |s| &s.history)
+    fn trained(&self) -> Option<&State> {
+        self.state.as_ref()
     }
 }
 
@@ -437,7 +418,7 @@ impl Trainer<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::layout::Group;
+    use crate::layout::{Group, Layout};
 
     fn ring_data(n: usize) -> Data {
         // Points on an annulus, columns (x, y, angle).
