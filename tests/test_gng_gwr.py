@@ -139,7 +139,8 @@ def test_gng_bad_parameters_raise_value_error(kwargs):
     ],
 )
 def test_gwr_bad_parameters_raise_value_error(kwargs):
-    name = next(iter(kwargs)).lower()
+    # The message names the argument as the caller spelled it (a_T, h_T, ...).
+    name = next(iter(kwargs))
     with pytest.raises(InvalidParameterError, match=name):
         stragen.GWR(**kwargs)
 
