@@ -409,7 +409,7 @@ link_rows = st.lists(
 )
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, derandomize=True)
 @given(rows=link_rows, convention=st.sampled_from(["standard", "modified"]), seed=st.integers(0, 2**32 - 1))
 def test_any_table_matches_the_reference_and_its_conversion(rows, convention, seed):
     robot = DHRobot([Link(a, al, d, off, joint) for a, al, d, off, joint in rows], convention=convention)

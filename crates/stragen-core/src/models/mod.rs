@@ -10,6 +10,10 @@ use crate::layout::Layout;
 use crate::metrics::History;
 use crate::{Result, StragenError};
 
+/// Largest magnitude of a data value: squared distances between such values
+/// stay finite.
+pub const MAX_ABS_VALUE: f64 = 1e150;
+
 /// Iterations between two progress reports (and Ctrl-C checks).
 pub const CHUNK: usize = 1000;
 
@@ -40,12 +44,13 @@ impl Data {
             )));
         }
         check_finite("data", &raw, dim)?;
+        // Squared distances must stay finite: beyond 1e150 they overflow.
         let (lo, hi) = crate::index::bounding_box(&raw, dim);
-        if let Some(c) = (0..dim).find(|&c| !(hi[c] - lo[c]).is_finite()) {
+        if let Some(c) = (0..dim).find(|&c| lo[c] < -MAX_ABS_VALUE || hi[c] > MAX_ABS_VALUE) {
             return Err(StragenError::param(
                 "data",
                 format!("column {c} spanning {:e} to {:e}", lo[c], hi[c]),
-                "columns whose range (max - min) is a finite float",
+                "values within ±1e150 (squared distances beyond overflow)",
             ));
         }
         Ok(Data { raw, n, layout })
