@@ -239,13 +239,6 @@ def make_path(net: Any, raw: dict[str, Any], method: str, criterion: str) -> Pat
     )
 
 
-def _targets(values: Any) -> list[Any]:
-    """A list of targets from a 2-D array of states or a list of targets."""
-    if isinstance(values, np.ndarray) and values.ndim == 2:
-        return list(values)
-    return list(values)
-
-
 def plan_many(
     net: Any,
     starts: Any,
@@ -266,7 +259,8 @@ def plan_many(
     if errors not in ("raise", "none"):
         raise InvalidParameterError(f"invalid parameter errors = {errors!r}: 'raise' or 'none'")
     criterion = net._default_criterion() if criterion is None else criterion
-    results = net._model.plan_many(_targets(starts), _targets(goals), method, criterion)
+    # A 2-D array of states or any sequence of targets: one target per item.
+    results = net._model.plan_many(list(starts), list(goals), method, criterion)
     out: list[Path | None] = []
     for k, r in enumerate(results):
         if isinstance(r, str):
