@@ -163,3 +163,20 @@ def test_whole_vector_without_groups():
     net = stragen.GNG(lam=50).fit(pts, 2_000)
     assert net.n_nodes == 2 + 2_000 // 50
     assert net.validation_error(pts, 500) > 0
+
+
+def test_validation_with_the_models_own_winner():
+    """GNG on the full vector: the node it picks is farther on the effector
+    than the effector's nearest node; for a model that learns on the effector
+    both readings agree."""
+    import stragen as sg
+
+    ds = sg.datasets.two_link(seed=0, degrees=True)
+    gng = sg.GNG(seed=0, history_every=0).fit(ds, 10_000)
+    near = gng.validation_error(ds, 5000, group="effector")
+    own = gng.validation_error(ds, 5000, group="effector", winner="model")
+    assert own > near
+    gwr = sg.GWR(features=["effector"], seed=0, history_every=0).fit(ds, 5000)
+    assert gwr.validation_error(ds, 5000, winner="model") == gwr.validation_error(ds, 5000)
+    with pytest.raises(ValueError, match="winner"):
+        gwr.validation_error(ds, 10, winner="best")

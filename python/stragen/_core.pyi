@@ -122,6 +122,7 @@ class Model:
         group: str | None = None,
         q: int | None = None,
         seed: int | None = None,
+        model_winner: bool = False,
     ) -> tuple[float, float]: ...
     def plan(
         self,

@@ -183,6 +183,7 @@ class _Network:
         q: int | None = None,
         seed: int | None = None,
         normalized: bool = False,
+        winner: str = "group",
     ) -> float:
         """Validation error (thesis 6.1.2).
 
@@ -192,10 +193,17 @@ class _Network:
         ``validation_group``, else ``"effector"`` when the data has it, else
         their features). Raw units of that group, or the
         data's min-max normalised units with ``normalized=True``.
+        
+        ``winner="model"`` takes each sample's node as the model itself
+        picks it (nearest on its learning columns: the full vector for a GNG
+        trained on it) and measures the distance on ``group`` all the same;
+        ``"group"`` (default) takes the node nearest on ``group``.
         """
         array, pairs = as_training_data(data, groups if groups is not None else self.groups or None)
+        if winner not in ("group", "model"):
+            raise InvalidParameterError(f"invalid parameter winner = {winner!r}: 'group' or 'model'")
         raw, norm = self._model.validation_error(
-            array, pairs, _int("iterations", iterations), group, q, seed
+            array, pairs, _int("iterations", iterations), group, q, seed, winner == "model"
         )
         return norm if normalized else raw
 

@@ -68,6 +68,8 @@ class Run:
     validation_error: float
     seconds: float
     path: Any = None
+    #: Validation error with each sample's node chosen as the model picks it.
+    winner_error: float = float("nan")
 
     @property
     def nodes(self) -> int:
@@ -138,13 +140,14 @@ def train_all(
         net.fit(data, schedule[name], progress=progress)
         seconds = time.perf_counter() - start
         err = net.validation_error(data, iters, group="effector")
+        winner_err = net.validation_error(data, iters, group="effector", winner="model")
         setting = setting.format(**net.params)
         start_goal = TRAJECTORY[robot]
         try:
             path = net.plan({"effector": start_goal[0]}, {"effector": start_goal[1]}, method="diffusion")
         except ValueError:
             path = None  # start and goal in different components of this map
-        runs.append(Run(robot, name, seed, setting, schedule[name], net, err, seconds, path))
+        runs.append(Run(robot, name, seed, setting, schedule[name], net, err, seconds, path, winner_err))
     return runs
 
 
@@ -180,7 +183,17 @@ def report(runs: list[Run], figures: list[str], quick: bool, seconds: float) -> 
     ]
 
     def table(robot: str, printed: dict[str, dict[str, float]], title: str) -> None:
-        lines.extend([f"## {title}", "", "| model | setting | t_max | validation error | thesis | nodes | thesis | edges | thesis |", "|---|---|---|---|---|---|---|---|---|"])
+        lines.extend(
+            [
+                f"## {title}",
+                "",
+                "Validation error on the effector, raw units: to the nearest node on the effector, and (model's winner) "
+                "to the node the model itself picks, nearest on the columns it learns on.",
+                "",
+                "| model | setting | t_max | validation error | model's winner | thesis | nodes | thesis | edges | thesis |",
+                "|---|---|---|---|---|---|---|---|---|---|",
+            ]
+        )
         for model in MODELS:
             rs = [r for r in runs if r.robot == robot and r.model == model]
             if not rs:
@@ -188,7 +201,8 @@ def report(runs: list[Run], figures: list[str], quick: bool, seconds: float) -> 
             ref = printed.get(model, {})
             lines.append(
                 f"| {model} | {rs[0].setting} | {rs[0].t_max} | "
-                f"{_mean_spread([r.validation_error for r in rs], '.5f')} | {ref.get('validation_error', '–')} | "
+                f"{_mean_spread([r.validation_error for r in rs], '.5f')} | {_mean_spread([r.winner_error for r in rs], '.5f')} | "
+                f"{ref.get('validation_error', '–')} | "
                 f"{_mean_spread([r.nodes for r in rs], '.1f')} | {ref.get('nodes', '–')} | "
                 f"{_mean_spread([r.edges for r in rs], '.1f')} | {ref.get('edges', '–')} |"
             )

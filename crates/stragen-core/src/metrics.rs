@@ -89,9 +89,73 @@ pub fn mean_nearest_distance(
     total / rows.len().max(1) as f64
 }
 
+/// The model's own winner search, for [`validation_error`].
+#[derive(Debug)]
+pub struct Winner<'a> {
+    index: Index,
+    /// The data in the model's learning units, row-major.
+    data: &'a [f64],
+    dim: usize,
+    cols: Vec<usize>,
+}
+
+impl<'a> Winner<'a> {
+    /// A search over `nodes` (learning units) on `cols`, for rows of `data`
+    /// (learning units, `dim` columns).
+    pub fn new(nodes: &[f64], data: &'a [f64], dim: usize, cols: &[usize]) -> Winner<'a> {
+        let mut index = Index::new(cols.len());
+        for node in select_cols(nodes, dim, cols).chunks_exact(cols.len()) {
+            index.push(node);
+        }
+        Winner {
+            index,
+            data,
+            dim,
+            cols: cols.to_vec(),
+        }
+    }
+
+    /// The node nearest data row `row` on the search columns.
+    pub fn winner(&self, row: usize) -> usize {
+        let q: Vec<f64> = self
+            .cols
+            .iter()
+            .map(|&c| self.data[row * self.dim + c])
+            .collect();
+        self.index.nearest(&q).map_or(0, |(i, _)| i)
+    }
+}
+
+/// Mean distance on `cols` from data row `rows[k]` to node `nodes_of[k]`.
+fn mean_distance_to(
+    nodes: &[f64],
+    data: &[f64],
+    dim: usize,
+    cols: &[usize],
+    rows: &[usize],
+    nodes_of: &[usize],
+) -> f64 {
+    let total: f64 = rows
+        .iter()
+        .zip(nodes_of)
+        .map(|(&r, &n)| {
+            cols.iter()
+                .map(|&c| (data[r * dim + c] - nodes[n * dim + c]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum();
+    total / rows.len().max(1) as f64
+}
+
 /// Validation error (thesis 6.1.2, DESIGN.md item 11): the mean distance from
 /// `iterations` Motor-Babbling samples of `data` to their nearest node, on
 /// columns `cols`; in raw units and in the data's min-max normalised units.
+///
+/// With `winner`, each sample's node is instead the model's own winner (the
+/// node nearest on the model's learning columns, in its learning units), and
+/// the error is still measured on `cols`: the reading under which a GNG that
+/// learns on the full vector has the thesis's Table 7 error.
 #[allow(clippy::too_many_arguments)]
 pub fn validation_error(
     nodes_raw: &[f64],
@@ -101,6 +165,7 @@ pub fn validation_error(
     iterations: usize,
     q: usize,
     seed: u64,
+    winner: Option<Winner<'_>>,
 ) -> Result<Validation> {
     if nodes_raw.is_empty() {
         return Err(StragenError::EmptyData(
@@ -129,8 +194,19 @@ pub fn validation_error(
         rows.extend((0..left.min(1 << 16)).map(|_| mb.next(&mut r)));
         left -= rows.len();
         let share = rows.len() as f64 / iterations as f64;
-        raw += share * mean_nearest_distance(nodes_raw, data_raw, dim, cols, &rows);
-        normalized += share * mean_nearest_distance(&nodes_norm, &data_norm, dim, cols, &rows);
+        match &winner {
+            None => {
+                raw += share * mean_nearest_distance(nodes_raw, data_raw, dim, cols, &rows);
+                normalized +=
+                    share * mean_nearest_distance(&nodes_norm, &data_norm, dim, cols, &rows);
+            }
+            Some(w) => {
+                let won: Vec<usize> = rows.iter().map(|&r| w.winner(r)).collect();
+                raw += share * mean_distance_to(nodes_raw, data_raw, dim, cols, &rows, &won);
+                normalized +=
+                    share * mean_distance_to(&nodes_norm, &data_norm, dim, cols, &rows, &won);
+            }
+        }
     }
     Ok(Validation { raw, normalized })
 }
@@ -200,13 +276,23 @@ mod tests {
     #[test]
     fn validation_error_is_zero_on_the_data_itself() {
         let data: Vec<f64> = (0..40).map(|i| (i as f64 * 0.37).sin()).collect();
-        let v = validation_error(&data, &data, 2, &[0, 1], 100, 5, 1).unwrap();
+        let v = validation_error(&data, &data, 2, &[0, 1], 100, 5, 1, None).unwrap();
         assert_eq!(v.raw, 0.0);
         assert_eq!(v.normalized, 0.0);
         // One node at the origin: error = mean norm of the sampled rows.
-        let v = validation_error(&[0.0, 0.0], &[3.0, 4.0, 3.0, 4.0], 2, &[0, 1], 10, 2, 0).unwrap();
+        let v = validation_error(
+            &[0.0, 0.0],
+            &[3.0, 4.0, 3.0, 4.0],
+            2,
+            &[0, 1],
+            10,
+            2,
+            0,
+            None,
+        )
+        .unwrap();
         assert_eq!(v.raw, 5.0);
-        assert!(validation_error(&[], &data, 2, &[0], 10, 1, 0).is_err());
-        assert!(validation_error(&data, &data, 2, &[0], 0, 1, 0).is_err());
+        assert!(validation_error(&[], &data, 2, &[0], 10, 1, 0, None).is_err());
+        assert!(validation_error(&data, &data, 2, &[0], 0, 1, 0, None).is_err());
     }
 }

@@ -439,7 +439,7 @@ impl PyModel {
 
     /// Validation error (thesis 6.1.2): `(raw, normalised)` mean distance from
     /// `iterations` Motor-Babbling samples of `points` to their nearest node.
-    #[pyo3(signature = (points, groups, iterations, group=None, q=None, seed=None))]
+    #[pyo3(signature = (points, groups, iterations, group=None, q=None, seed=None, model_winner=false))]
     #[allow(clippy::too_many_arguments)]
     fn validation_error(
         &self,
@@ -450,6 +450,7 @@ impl PyModel {
         group: Option<String>,
         q: Option<i64>,
         seed: Option<i128>,
+        model_winner: bool,
     ) -> PyResult<(f64, f64)> {
         let iterations = count("iterations", iterations)?;
         let q = q.map(|v| count("q", v)).transpose()?;
@@ -457,7 +458,9 @@ impl PyModel {
         let data = data(points, groups)?;
         let model = &self.inner;
         let v = py
-            .detach(|| model.validation_error(&data, group.as_deref(), iterations, q, seed))
+            .detach(|| {
+                model.validation_error(&data, group.as_deref(), iterations, q, seed, model_winner)
+            })
             .map_err(to_py)?;
         Ok((v.raw, v.normalized))
     }

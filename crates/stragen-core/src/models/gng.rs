@@ -998,16 +998,26 @@ pub(crate) mod tests {
             assert_eq!(m.default_q(), VALIDATION_Q);
             assert_eq!(m.seed(), 0);
             assert!(m.learner().network().is_none());
-            assert!(m.validation_error(&data, None, 100, None, None).is_err());
+            assert!(m
+                .validation_error(&data, None, 100, None, None, false)
+                .is_err());
             m.learner_mut().fit(&data, 3_000, &mut |_, _| true).unwrap();
             assert!(m.prune_report().is_none());
             // The layout has "effector": validation on it by default.
             assert_eq!(m.default_validation_group(), "effector");
-            let v = m.validation_error(&data, None, 1_000, None, None).unwrap();
+            let v = m
+                .validation_error(&data, None, 1_000, None, None, false)
+                .unwrap();
             let on = m
-                .validation_error(&data, Some("effector"), 1_000, None, None)
+                .validation_error(&data, Some("effector"), 1_000, None, None, false)
                 .unwrap();
             assert_eq!(v, on);
+            // The model's own winner is never nearer on the group than the
+            // group's nearest node.
+            let won = m
+                .validation_error(&data, Some("effector"), 1_000, None, None, true)
+                .unwrap();
+            assert!(won.raw >= v.raw);
             assert!(v.raw > 0.0 && v.normalized > 0.0);
         }
     }

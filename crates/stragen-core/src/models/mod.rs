@@ -247,6 +247,10 @@ impl Model {
 
     /// Validation error of the trained map on `data` (thesis 6.1.2), on the
     /// columns of `group` (default: [`Model::default_validation_group`]).
+    ///
+    /// `model_winner` picks each sample's node as the model itself does
+    /// (nearest on its learning columns, in its units) instead of nearest on
+    /// `group`; the error is measured on `group` either way.
     pub fn validation_error(
         &self,
         data: &Data,
@@ -254,6 +258,7 @@ impl Model {
         iterations: usize,
         q: Option<usize>,
         seed: Option<u64>,
+        model_winner: bool,
     ) -> Result<crate::metrics::Validation> {
         let learner = self.learner();
         let layout = learner.layout().ok_or_else(|| {
@@ -270,6 +275,18 @@ impl Model {
             Some(g) => layout.cols(g)?,
             None => self.default_validation_cols(layout)?,
         };
+        let state = self
+            .state()
+            .ok_or_else(|| StragenError::EmptyData("the model is not trained yet".into()))?;
+        let learn_data = state.scale.forward(data.raw());
+        let winner = model_winner.then(|| {
+            crate::metrics::Winner::new(
+                state.network.all_weights(),
+                &learn_data,
+                data.dim(),
+                state.network.eta(),
+            )
+        });
         crate::metrics::validation_error(
             &learner.nodes_raw(),
             data.raw(),
@@ -278,6 +295,7 @@ impl Model {
             iterations,
             q.unwrap_or_else(|| self.default_q()),
             seed.unwrap_or(self.seed() ^ VALIDATION_STREAM),
+            winner,
         )
     }
 }
