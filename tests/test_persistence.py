@@ -26,7 +26,7 @@ def test_round_trip_every_model(make, cloud, tmp_path):
     assert np.array_equal(back.nodes, net.nodes)
     assert np.array_equal(back.edges, net.edges)
     assert back.groups == net.groups
-    for key in ("iteration", "nodes", "edges", "validation_error"):
+    for key in ("iteration", "nodes", "edges", "validation_error", "validation_error_winner"):
         assert np.array_equal(back.history[key], net.history[key])
     assert back.validation_error(data, 3000, group="effector") == net.validation_error(data, 3000, group="effector")
     # Saving the loaded model gives the same file.

@@ -183,7 +183,7 @@ def test_save_load_round_trip(cloud, tmp_path):
         assert np.array_equal(back.nodes, net.nodes) and np.array_equal(back.edges, net.edges)
         assert back.groups == net.groups
         assert back.validation_error(data, 2000) == net.validation_error(data, 2000)
-        for key in ("iteration", "nodes", "edges", "validation_error"):
+        for key in ("iteration", "nodes", "edges", "validation_error", "validation_error_winner"):
             assert np.array_equal(back.history[key], net.history[key])
 
 

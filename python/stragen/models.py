@@ -169,8 +169,10 @@ class _Network:
     @property
     def history(self) -> dict[str, Any]:
         """Training history: arrays ``iteration``, ``nodes``, ``edges``,
-        ``validation_error`` and ``capped_at`` (first iteration a node cap
-        stopped an insertion, or None)."""
+        ``validation_error`` (to the nearest node on the validation group),
+        ``validation_error_winner`` (to the node the model itself picks; see
+        ``validation_error(winner="model")``) and ``capped_at`` (first
+        iteration a node cap stopped an insertion, or None)."""
         return self._model.history
 
     def validation_error(

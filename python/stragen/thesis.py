@@ -158,16 +158,16 @@ def _mean_spread(values: list[float], fmt: str) -> str:
     return f"{format(arr.mean(), fmt)} ± {format(arr.std(ddof=1), fmt)}"
 
 
-def _history_at(net: Any, iteration: int) -> float:
+def _history_at(net: Any, iteration: int, key: str = "validation_error") -> float:
     """Validation error recorded at ``iteration`` (the first record for 1)."""
     h = net.history
     its = np.asarray(h["iteration"])
     if its.size == 0:
         return float("nan")
     if iteration <= its[0]:
-        return float(h["validation_error"][0])
+        return float(h[key][0])
     hit = np.nonzero(its == iteration)[0]
-    return float(h["validation_error"][hit[0]]) if hit.size else float("nan")
+    return float(h[key][hit[0]]) if hit.size else float("nan")
 
 
 def report(runs: list[Run], figures: list[str], quick: bool, seconds: float) -> str:
@@ -214,20 +214,28 @@ def report(runs: list[Run], figures: list[str], quick: bool, seconds: float) -> 
         [
             "## Table 8: validation error against iterations (two-link arm)",
             "",
-            "The thesis's column '1' is read as the first history record (iteration 500; DESIGN.md item 11).",
+            "The thesis's column '1' is read as the first history record (iteration 500; DESIGN.md item 11). "
+            "GNG (winner): the error to the node GNG itself picks (nearest on the full vector).",
             "",
-            "| iterations | " + " | ".join(f"{m} | thesis" for m in ("GNG", "GWR", "STRAGEN")) + " |",
-            "|---|" + "---|" * 6,
+            "| iterations | GNG | GNG (winner) | thesis | GWR | thesis | STRAGEN | thesis |",
+            "|---|" + "---|" * 7,
         ]
     )
     for k, it in enumerate(its):
         cells = []
-        for m, printed in (("GNG", "GNG"), ("GWR", "GWR"), ("STRAGEN on-line", "STRAGEN")):
+        columns = (
+            ("GNG", "validation_error", None),
+            ("GNG", "validation_error_winner", "GNG"),
+            ("GWR", "validation_error", "GWR"),
+            ("STRAGEN on-line", "validation_error", "STRAGEN"),
+        )
+        for m, key, printed in columns:
             rs = [r for r in runs if r.robot == "two-link" and r.model == m]
-            vals = [_history_at(r.net, it) for r in rs]
+            vals = [_history_at(r.net, it, key) for r in rs]
             vals = [v for v in vals if np.isfinite(v)]
             cells.append(_mean_spread(vals, ".5f") if vals else "–")
-            cells.append(str(THESIS["table8"][printed][k]))
+            if printed is not None:
+                cells.append(str(THESIS["table8"][printed][k]))
         lines.append(f"| {it} | " + " | ".join(cells) + " |")
     lines.append("")
     table("puma560", THESIS["puma"], "PUMA 560 (thesis 7.1.1)")

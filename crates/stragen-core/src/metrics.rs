@@ -33,17 +33,29 @@ pub struct History {
     /// Validation error (raw units of the validation group) on a fixed
     /// validation stream seeded apart from training.
     pub validation_error: Vec<f64>,
+    /// The same with each sample's node chosen as the model picks it
+    /// (nearest on its learning columns); see [`validation_error`].
+    #[serde(default)]
+    pub validation_error_winner: Vec<f64>,
     /// First iteration at which `max_nodes` stopped an insertion, if any.
     pub capped_at: Option<u64>,
 }
 
 impl History {
-    /// Appends one record.
-    pub fn record(&mut self, iteration: usize, nodes: usize, edges: usize, error: f64) {
+    /// Appends one record: the network's size and its two validation errors
+    /// (nearest on the group, and the model's own winner).
+    pub fn record(
+        &mut self,
+        iteration: usize,
+        net: &crate::graph::Network,
+        error: f64,
+        winner_error: f64,
+    ) {
         self.iteration.push(iteration as u64);
-        self.nodes.push(nodes as u64);
-        self.edges.push(edges as u64);
+        self.nodes.push(net.n_nodes() as u64);
+        self.edges.push(net.n_edges() as u64);
         self.validation_error.push(error);
+        self.validation_error_winner.push(winner_error);
     }
 }
 
@@ -87,6 +99,30 @@ pub fn mean_nearest_distance(
         }
     }
     total / rows.len().max(1) as f64
+}
+
+/// Mean distance on `cols` (raw units) from the given data rows to the node
+/// `net` itself picks for them: nearest on its eta columns, in its learning
+/// units (`learn` holds the data in those units). No index is rebuilt.
+pub fn mean_winner_distance(
+    net: &crate::graph::Network,
+    learn: &[f64],
+    nodes_raw: &[f64],
+    data_raw: &[f64],
+    dim: usize,
+    cols: &[usize],
+    rows: &[usize],
+) -> f64 {
+    let eta = net.eta();
+    let mut q = vec![0.0; eta.len()];
+    let mut won = Vec::with_capacity(rows.len());
+    for &r in rows {
+        for (slot, &c) in q.iter_mut().zip(eta) {
+            *slot = learn[r * dim + c];
+        }
+        won.push(net.nearest(&q).map_or(0, |(i, _)| i));
+    }
+    mean_distance_to(nodes_raw, data_raw, dim, cols, rows, &won)
 }
 
 /// The model's own winner search, for [`validation_error`].

@@ -162,7 +162,8 @@ fn restore_state(s: StateSnapshot) -> Result<State> {
     }
     let h = &s.history;
     let n = h.iteration.len();
-    if h.nodes.len() != n || h.edges.len() != n || h.validation_error.len() != n {
+    let winner_ok = h.validation_error_winner.is_empty() || h.validation_error_winner.len() == n;
+    if h.nodes.len() != n || h.edges.len() != n || h.validation_error.len() != n || !winner_ok {
         return Err(bad("history arrays have different lengths"));
     }
     Ok(State {

@@ -403,6 +403,10 @@ impl PyModel {
             "validation_error",
             h.validation_error.clone().into_pyarray(py),
         )?;
+        out.set_item(
+            "validation_error_winner",
+            h.validation_error_winner.clone().into_pyarray(py),
+        )?;
         out.set_item("capped_at", h.capped_at)?;
         Ok(out)
     }

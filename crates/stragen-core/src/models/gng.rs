@@ -29,7 +29,7 @@
 use super::{run_chunked, Data, Learner, Progress, State};
 use crate::graph::Network;
 use crate::layout::Layout;
-use crate::metrics::{babbling_rows, mean_nearest_distance, History};
+use crate::metrics::{babbling_rows, mean_nearest_distance, mean_winner_distance, History};
 use crate::normalize::MinMax;
 use crate::sampling::{below, rng, RandomOrder, Rng};
 use crate::{Result, StragenError};
@@ -299,19 +299,18 @@ impl<'a> Setup<'a> {
         [first, second]
     }
 
-    /// Validation error of `net` in raw units of the validation columns.
-    pub fn history_error(&self, net: &Network, data: &Data, normalized: bool) -> f64 {
+    /// Validation errors of `net` in raw units of the validation columns:
+    /// to the nearest node on them, and to the node the net itself picks.
+    pub fn history_error(&self, net: &Network, data: &Data, normalized: bool) -> (f64, f64) {
         let nodes: Cow<[f64]> = if normalized {
             Cow::Owned(self.scale.inverse(net.all_weights()))
         } else {
             Cow::Borrowed(net.all_weights())
         };
-        mean_nearest_distance(
-            &nodes,
-            data.raw(),
-            self.dim,
-            &self.val_cols,
-            &self.history_rows,
+        let (dim, cols, rows) = (self.dim, &self.val_cols, &self.history_rows);
+        (
+            mean_nearest_distance(&nodes, data.raw(), dim, cols, rows),
+            mean_winner_distance(net, &self.learn, &nodes, data.raw(), dim, cols, rows),
         )
     }
 }
@@ -561,11 +560,8 @@ fn train(
         let done = t + 1;
         trainer.step(setup.row(row), done);
         if params.history_every > 0 && (done % params.history_every == 0 || done == t_max) {
-            let err = setup.history_error(&trainer.net, data, params.normalize);
-            let net = &trainer.net;
-            trainer
-                .history
-                .record(done, net.n_nodes(), net.n_edges(), err);
+            let (err, won) = setup.history_error(&trainer.net, data, params.normalize);
+            trainer.history.record(done, &trainer.net, err, won);
         }
     })?;
     let Trainer {

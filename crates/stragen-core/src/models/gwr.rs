@@ -246,11 +246,8 @@ fn train(params: &GwrParams, data: &Data, t_max: usize, progress: Progress<'_>) 
         let done = t + 1;
         trainer.step(setup.row(row), done);
         if params.history_every > 0 && (done % params.history_every == 0 || done == t_max) {
-            let err = setup.history_error(&trainer.net, data, params.normalize);
-            let net = &trainer.net;
-            trainer
-                .history
-                .record(done, net.n_nodes(), net.n_edges(), err);
+            let (err, won) = setup.history_error(&trainer.net, data, params.normalize);
+            trainer.history.record(done, &trainer.net, err, won);
         }
     })?;
     Ok(State {

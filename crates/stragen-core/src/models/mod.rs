@@ -136,6 +136,7 @@ static EMPTY_HISTORY: History = History {
     nodes: Vec::new(),
     edges: Vec::new(),
     validation_error: Vec::new(),
+    validation_error_winner: Vec::new(),
     capped_at: None,
 };
 

@@ -5,7 +5,7 @@
 use super::{run_chunked, Data, Learner, Progress, State};
 use crate::graph::Network;
 use crate::layout::select_cols;
-use crate::metrics::{babbling_rows, mean_nearest_distance, History};
+use crate::metrics::{babbling_rows, mean_nearest_distance, mean_winner_distance, History};
 use crate::normalize::MinMax;
 use crate::prune::prune_offline;
 use crate::sampling::{below, rng, MotorBabbling};
@@ -271,11 +271,18 @@ fn train(
         trainer.step(&norm[row * dim..(row + 1) * dim], row, t);
         let done = t + 1;
         if params.history_every > 0 && (done % params.history_every == 0 || done == t_max) {
-            let err = history_error(&trainer.net, &scale, data, &eta, &history_rows);
-            let net = &trainer.net;
-            trainer
-                .history
-                .record(done, net.n_nodes(), net.n_edges(), err);
+            let nodes = scale.inverse(trainer.net.all_weights());
+            let err = mean_nearest_distance(&nodes, data.raw(), dim, &eta, &history_rows);
+            let won = mean_winner_distance(
+                &trainer.net,
+                &norm,
+                &nodes,
+                data.raw(),
+                dim,
+                &eta,
+                &history_rows,
+            );
+            trainer.history.record(done, &trainer.net, err, won);
         }
     })?;
 
@@ -305,12 +312,6 @@ fn train(
         history,
         prune,
     })
-}
-
-/// Validation error of the current net in raw units of the eta group.
-fn history_error(net: &Network, scale: &MinMax, data: &Data, eta: &[usize], rows: &[usize]) -> f64 {
-    let nodes = scale.inverse(net.all_weights());
-    mean_nearest_distance(&nodes, data.raw(), data.dim(), eta, rows)
 }
 
 /// The training loop's state and scratch space.
