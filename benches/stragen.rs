@@ -6,49 +6,16 @@
 //!   so the draw is uniform) on a map of n nodes over a 3-D eta group, with the
 //!   grid index and with the brute-force scan.
 
+#[path = "../crates/stragen-core/tests/common/mod.rs"]
+mod common;
+
+use common::two_link;
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::time::Duration;
 use stragen_core::index::Index;
-use stragen_core::layout::{Group, Layout};
 use stragen_core::models::stragen::{Stragen, StragenParams};
-use stragen_core::models::{Data, Learner};
+use stragen_core::models::Learner;
 use stragen_core::sampling::{below, rng, unit, MotorBabbling};
-
-fn two_link(seed: u64) -> Data {
-    let mut r = rng(seed);
-    let mut raw = Vec::new();
-    for i in 0..120 {
-        let t1 = (3.0 * i as f64).to_radians();
-        let mut t2deg: f64 = 0.0;
-        while t2deg <= 330.0 {
-            let t2 = t2deg.to_radians();
-            let (ex, ey) = (2.0 * t1.cos(), 2.0 * t1.sin());
-            raw.extend([
-                ex,
-                ey,
-                ex + 1.5 * (t1 + t2).cos(),
-                ey + 1.5 * (t1 + t2).sin(),
-                t1,
-                t2,
-            ]);
-            t2deg += unit(&mut r) * 30.0;
-        }
-    }
-    let g = |name: &str, cols: [usize; 2]| Group {
-        name: name.into(),
-        cols: cols.to_vec(),
-    };
-    let layout = Layout::new(
-        6,
-        vec![
-            g("elbow", [0, 1]),
-            g("effector", [2, 3]),
-            g("angles", [4, 5]),
-        ],
-    )
-    .unwrap();
-    Data::new(raw, layout).unwrap()
-}
 
 fn two_link_40k(c: &mut Criterion) {
     let data = two_link(0);
