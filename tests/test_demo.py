@@ -30,7 +30,7 @@ def test_the_demo_plans_times_and_executes_without_contact(tmp_path):
 
 def test_the_query_poses_lie_above_the_table_on_either_side_of_the_box():
     robot = demo.panda()
-    assert np.allclose(robot.amax, demo.PANDA_AMAX)
+    assert robot.amax.tolist() == [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]  # Franka's, from the shipped file
     rng = np.random.default_rng(0)
     q = robot.qlim[:, 0] + rng.random((4000, robot.dof)) * np.diff(robot.qlim).ravel()
     right, left = demo._sides(robot, q)

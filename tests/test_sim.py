@@ -330,15 +330,23 @@ def test_default_joint_names_are_taken_in_the_robots_order(panda, swing):
     assert a.max_tracking_error < 1e-3 and a.to_dict() == b.to_dict()
 
 
-def test_missing_acceleration_limits_are_said_not_held(swing):
-    robot = load_robot(PANDA, tip="panda_hand", frozen={"panda_finger_joint1": 0.02})  # a URDF has no amax
+def test_missing_velocity_limits_are_said_not_checked(swing, tmp_path):
+    """A URDF joint without a velocity limit, and a limits file that gives
+    none: the robot has no vmax, so the run's velocities are not checked."""
+    text = PANDA.read_text().replace('velocity="2.1750"', 'velocity="0"', 1)  # panda_joint1: 0 is none
+    (tmp_path / "meshes").symlink_to(PANDA.parent / "meshes")
+    urdf = tmp_path / "panda.urdf"
+    urdf.write_text(text)
+    (tmp_path / "none.toml").write_text("")
+    robot = load_robot(urdf, tip="panda_hand", frozen={"panda_finger_joint1": 0.02}, limits=tmp_path / "none.toml")
+    assert robot.vmax is None and robot.amax is not None
     plain = from_samples(swing.t, swing.q, swing.qd, swing.qdd, robot.joint_names)  # a file records none
-    report = sim.execute(robot, plain)
+    report = sim.execute(robot.with_limits(amax=FRANKA_AMAX), plain)
     unchecked = [c for c in report.limits if c.held is None]
-    assert {c.quantity for c in unchecked} == {"acceleration"} and report.limits_held is None
-    assert "acceleration not checked" in report.summary()
+    assert {c.quantity for c in unchecked} == {"velocity"} and report.limits_held is None
+    assert "velocity not checked" in report.summary()
     # The limits the trajectory was timed with are used when the robot has none.
-    assert sim.execute(robot, swing).limits_held is True
+    assert sim.execute(robot.with_limits(amax=FRANKA_AMAX), swing).limits_held is True
 
 
 def test_without_pybullet_the_error_says_what_to_install(panda, swing, monkeypatch):

@@ -109,7 +109,8 @@ def test_the_robot_surface():
     assert panda.qlim.shape == (7, 2) and panda.qlim[3].tolist() == [-3.1416, 0.0]
     np.testing.assert_array_equal(panda.vmax, [2.175] * 4 + [2.61] * 3)
     np.testing.assert_array_equal(panda.effort, [87.0] * 4 + [12.0] * 3)
-    assert panda.amax is None and panda.with_limits(amax=5.0).amax.tolist() == [5.0] * 7
+    assert panda.amax.tolist() == [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]  # the shipped limits file
+    assert panda.with_limits(amax=5.0).amax.tolist() == [5.0] * 7
     assert panda.chain_links[-1] == "panda_hand" and panda.chain_links[0] == "panda_link0"
     assert set(panda.link_names) >= {"panda_leftfinger", "panda_rightfinger", "panda_grasptarget"}
     assert panda.frozen == {"panda_finger_joint1": 0.0}

@@ -567,7 +567,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         import pybullet  # noqa: F401
     except ImportError:
         raise UsageError('stragen simulate needs pybullet: pip install "stragen[sim]"') from None
-    robot = load_robot(args.robot, base=args.base, tip=args.tip)
+    robot = load_robot(args.robot, base=args.base, tip=args.tip, limits=args.limits)
     if args.vmax is not None or args.amax is not None:
         def limit(values):
             return None if values is None else (values[0] if len(values) == 1 else values)
@@ -847,8 +847,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--rate", type=_positive_float, default=240.0, help="simulation steps per second (default 240)")
     p.add_argument("--hold", type=_non_negative_float, default=0.0, help="seconds simulated after the end, the goal held (default 0)")
     p.add_argument("--fps", type=_positive_float, default=25.0, help="animation frames per simulated second (default 25)")
-    p.add_argument("--vmax", type=_rate_limits, metavar="V[,V...]", help="joint velocity limits to check, rad/s (default: the URDF's)")
-    p.add_argument("--amax", type=_rate_limits, metavar="A[,A...]", help="joint acceleration limits to check, rad/s^2 (URDFs have none)")
+    p.add_argument(
+        "--limits",
+        metavar="LIMITS.toml",
+        help="a joint limits file (MoveIt's key names; default: the one stragen ships for the robot, if any)",
+    )
+    p.add_argument(
+        "--vmax", type=_rate_limits, metavar="V[,V...]", help="joint velocity limits to check, rad/s (default: --limits, else the URDF's)"
+    )
+    p.add_argument(
+        "--amax", type=_rate_limits, metavar="A[,A...]", help="joint acceleration limits to check, rad/s^2 (default: --limits, else 1)"
+    )
     p.add_argument(
         "--disable",
         type=_link_pair,

@@ -19,11 +19,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["PANDA_AMAX", "scene", "panda", "run", "Query"]
-
-#: The Panda's joint acceleration limits, rad/s^2 (Franka Control Interface
-#: documentation, "Limits for Panda"); its URDF has velocity limits only.
-PANDA_AMAX = (15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0)
+__all__ = ["scene", "panda", "run", "Query"]
 
 #: Tip positions of the query poses: above the table, x in this range, z in
 #: this range, |y| beyond ``SIDE`` on either side of the box (metres).
@@ -52,13 +48,13 @@ def scene() -> Any:
 
 def panda() -> Any:
     """The Panda of ``pybullet_data`` (tip ``panda_hand``, fingers frozen
-    closed) with :data:`PANDA_AMAX`."""
+    closed), with the acceleration limits stragen ships for it
+    (``stragen/robots/limits/panda.toml``, Franka's figures)."""
     import pybullet_data
 
     from stragen.robots import load_robot
 
-    robot = load_robot(Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf", tip="panda_hand")
-    return robot.with_limits(amax=PANDA_AMAX)
+    return load_robot(Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf", tip="panda_hand")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -25,6 +25,7 @@ def load_robot(
     tip: str | None = None,
     frozen: Mapping[str, float] | None = None,
     srdf: str | os.PathLike[str] | None = None,
+    limits: str | os.PathLike[str] | None = None,
 ) -> DHRobot | UrdfRobot:
     """A robot from a URDF file, or from a DH table in a JSON or TOML file.
 
@@ -36,8 +37,10 @@ def load_robot(
         panda = load_robot("franka_panda/panda.urdf", tip="panda_hand")
 
     ``srdf`` names an SRDF file whose ``disable_collisions`` pairs the
-    robot's self-collision check skips. Any other file is a DH table
-    (``base``, ``tip``, ``frozen`` and ``srdf`` do not apply to it).
+    robot's self-collision check skips, and ``limits`` a joint limits file
+    (acceleration limits; :mod:`stragen.robots.joint_limits`). Any other
+    file is a DH table (``base``, ``tip``, ``frozen``, ``srdf`` and
+    ``limits`` do not apply to it).
 
     The file holds ``links`` (a list of tables with ``a``, ``alpha``, ``d`` and
     optionally ``theta_offset``, ``joint`` ("revolute"/"prismatic"),
@@ -81,8 +84,9 @@ def load_robot(
 
     file = Path(path)
     if file.suffix.lower() == ".urdf":
-        return UrdfRobot(file, base=base, tip=tip, frozen=frozen, srdf=srdf)
-    given = [k for k, v in (("base", base), ("tip", tip), ("frozen", frozen), ("srdf", srdf)) if v is not None]
+        return UrdfRobot(file, base=base, tip=tip, frozen=frozen, srdf=srdf, limits=limits)
+    urdf_only = (("base", base), ("tip", tip), ("frozen", frozen), ("srdf", srdf), ("limits", limits))
+    given = [k for k, v in urdf_only if v is not None]
     if given:
         raise InvalidParameterError(f"{given} apply to URDF files (.urdf) only, not to the DH table {file}")
     raw = file.read_bytes()

@@ -15,8 +15,8 @@ collision elements (``stragen._core.RobotBody``: primitives, and one convex
 hull per mesh part): :meth:`UrdfRobot.collides` and
 :meth:`UrdfRobot.clearance` check it against itself (the link pairs not
 disabled, :attr:`UrdfRobot.disabled_pairs`, read from an SRDF or found by
-sampling) and against a scene. The motion planner
-(:class:`stragen.motion.MotionPlanner`) still refuses it.
+sampling) and against a scene. Its acceleration limits, which URDF files
+lack, come from a limits file (:mod:`stragen.robots.joint_limits`).
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ import numpy.typing as npt
 
 from stragen import _core, checks
 from stragen.exceptions import FileFormatError, InvalidParameterError
+from stragen.robots.joint_limits import DEFAULT_AMAX, JointLimits, read_limits, shipped_limits
 from stragen.robots.kinematics import BLOCK, as_configurations
 from stragen.robots.links import Landmark
 from stragen.robots.solves_ik import SolvesIk
@@ -93,6 +94,14 @@ class UrdfRobot(SolvesIk):
         An SRDF file whose ``disable_collisions`` pairs the self-collision
         check skips; without one, they are found by sampling on first use
         (:meth:`compute_disabled_pairs`, 10 000 samples, seed 0).
+    limits : str or os.PathLike, optional
+        A joint limits file (TOML, MoveIt's key names; see
+        :mod:`stragen.robots.joint_limits`): velocity limits that override
+        the URDF's and the acceleration limits it lacks. By default the file
+        stragen ships for the URDF's robot name, when its joints match (the
+        Panda's and the iiwa's of ``pybullet_data``). A joint no file gives
+        an acceleration limit gets
+        :data:`~stragen.robots.joint_limits.DEFAULT_AMAX` (1 rad/s^2).
 
     Raises
     ------
@@ -105,7 +114,9 @@ class UrdfRobot(SolvesIk):
         base or tip, a tip not below the base, a loop, a floating or planar
         joint, NaN values, limits with ``lower > upper``, a mimic of an
         unknown joint, a frozen value for a joint that is not off the path
-        or outside its limits; and unknown landmark links.
+        or outside its limits; unknown landmark links; and a limits file
+        with unknown keys or joints, another robot's name, or a limit that
+        is not positive and finite (naming the file and the entry).
 
     Examples
     --------
@@ -131,6 +142,7 @@ class UrdfRobot(SolvesIk):
         landmarks: Mapping[str, str | tuple[str, Sequence[float]]] | None = None,
         name: str | None = None,
         srdf: str | os.PathLike[str] | None = None,
+        limits: str | os.PathLike[str] | None = None,
     ) -> None:
         file = Path(path)
         text = _read_text(file)
@@ -155,15 +167,27 @@ class UrdfRobot(SolvesIk):
         qlim = np.array(self._chain.qlim, dtype=np.float64).reshape(-1, 2)
         qlim.setflags(write=False)
         self._qlim = qlim
-        self._vmax = self._rates(self._chain.vmax)
         self._effort = self._rates(self._chain.effort)
-        self._amax: FloatArray | None = None
+        self._limits = self._read_limits(limits)
+        self._vmax = self._rates(
+            [self._limits.max_velocity.get(j, v) for j, v in zip(self._joint_names, self._chain.vmax, strict=True)]
+        )
+        self._amax: FloatArray | None = self._rates(
+            [self._limits.max_acceleration.get(j, DEFAULT_AMAX) for j in self._joint_names]
+        )
         self._path_frames = tuple(self._chain.path)
         self._landmarks = self._make_landmarks(landmarks)
         self._body: Any = None  # built on first use: it reads the mesh files
         self._disabled: list[tuple[str, str, str]] | None = None
         if srdf is not None:
             self.read_srdf(srdf)
+
+    def _read_limits(self, limits: str | os.PathLike[str] | None) -> JointLimits:
+        robot, ignored = self._chain.name, [j for j, _ in self._chain.frozen]
+        if limits is not None:
+            return read_limits(limits, robot, self._joint_names, ignored)
+        found = shipped_limits(robot, self._joint_names, ignored)
+        return found if found is not None else JointLimits(None, None, None, {}, {})
 
     @staticmethod
     def _rates(values: list[float | None]) -> FloatArray | None:
@@ -239,15 +263,23 @@ class UrdfRobot(SolvesIk):
 
     @property
     def vmax(self) -> FloatArray | None:
-        """The URDF's joint velocity limits, ``(dof,)`` read-only (rad/s,
-        m/s), or None when a joint has none (or 0)."""
+        """Joint velocity limits, ``(dof,)`` read-only (rad/s, m/s): the
+        limits file's where it gives one, else the URDF's; None when a joint
+        has neither (a URDF velocity of 0 is none)."""
         return self._vmax
 
     @property
     def amax(self) -> FloatArray | None:
-        """Joint acceleration limits, ``(dof,)``; None unless set with
-        :meth:`with_limits` (URDF files have none)."""
+        """Joint acceleration limits, ``(dof,)`` read-only (rad/s^2, m/s^2):
+        the limits file's where it gives one, else
+        :data:`~stragen.robots.joint_limits.DEFAULT_AMAX`."""
         return self._amax
+
+    @property
+    def limits_file(self) -> Path | None:
+        """The joint limits file read (given, or shipped with stragen), or
+        None when none applied."""
+        return self._limits.path
 
     @property
     def effort(self) -> FloatArray | None:
