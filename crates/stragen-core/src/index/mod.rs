@@ -56,7 +56,7 @@ pub struct NearestTwo {
 }
 
 /// Running best two under the order (distance, id).
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy)]
 struct BestTwo {
     d1: f64,
     i1: usize,
