@@ -3,6 +3,7 @@
 //!
 //! This file names the one random generator of the crate.
 
+use crate::{Result, StragenError};
 use rand::{RngCore, SeedableRng};
 
 /// The crate's random generator: xoshiro256++, fast and seedable.
@@ -67,6 +68,9 @@ impl RandomOrder {
 ///
 /// The pool keeps each unpresented sample's eta coordinates next to its row
 /// number, so a candidate costs one memory access; removal is swap-remove.
+/// Rows streamed in later ([`MotorBabbling::add_rows`]) join the pool of the
+/// current pass at its end: nothing else indexes the pool, so nothing needs
+/// rebuilding.
 #[derive(Debug, Clone)]
 pub struct MotorBabbling {
     /// Eta columns of every sample, row-major (`k` columns).
@@ -104,6 +108,42 @@ impl MotorBabbling {
     /// Whether there is no row.
     pub fn is_empty(&self) -> bool {
         self.n == 0
+    }
+
+    /// Streaming: adds the rows of `eta` (row-major, the same `k` columns)
+    /// after the existing ones, numbered on from [`MotorBabbling::len`].
+    /// They are not yet presented, so they join the current pass (candidates
+    /// from the next draw on) and every pass after; babbling goes on from
+    /// the last sample. Rows added before the first draw give the sampler of
+    /// all the rows, bit for bit.
+    ///
+    /// # Errors
+    /// [`StragenError::InvalidParameter`] when `eta` is not whole rows, or
+    /// when the rows would number more than `u32::MAX` (the pool's row
+    /// type); the sampler is then unchanged.
+    pub fn add_rows(&mut self, eta: &[f64]) -> Result<()> {
+        let k = self.k.max(1);
+        let added = eta.len() / k;
+        if eta.len() % k != 0 {
+            return Err(StragenError::param(
+                "data",
+                format!("{} eta values", eta.len()),
+                &format!("rows of {k} eta columns"),
+            ));
+        }
+        let n = self.n + added;
+        if n > u32::MAX as usize {
+            return Err(StragenError::param(
+                "data",
+                format!("{added} more rows after {}", self.n),
+                "at most 4294967295 rows in all (Motor Babbling numbers rows in 32 bits)",
+            ));
+        }
+        self.pool.extend(self.n as u32..n as u32);
+        self.pool_eta.extend_from_slice(eta);
+        self.eta.extend_from_slice(eta);
+        self.n = n;
+        Ok(())
     }
 
     /// The next row.
@@ -204,6 +244,39 @@ mod tests {
             seen.sort_unstable();
             assert_eq!(seen, (0..250).collect::<Vec<_>>());
         }
+    }
+
+    #[test]
+    fn rows_added_before_any_draw_give_the_sampler_of_all_rows() {
+        let eta: Vec<f64> = (0..600).map(|i| (i as f64 * 0.7).sin()).collect();
+        let mut whole = MotorBabbling::new(eta.clone(), 2, 10);
+        let mut grown = MotorBabbling::new(eta[..200].to_vec(), 2, 10);
+        grown.add_rows(&eta[200..]).unwrap();
+        let (mut a, mut b) = (rng(4), rng(4));
+        for _ in 0..900 {
+            assert_eq!(whole.next(&mut a), grown.next(&mut b));
+        }
+    }
+
+    #[test]
+    fn rows_added_mid_pass_join_it_and_every_pass_after() {
+        let eta: Vec<f64> = (0..200).map(|i| (i as f64).cos()).collect();
+        let mut mb = MotorBabbling::new(eta[..100].to_vec(), 1, 7);
+        let mut r = rng(5);
+        let mut first: Vec<usize> = (0..40).map(|_| mb.next(&mut r)).collect();
+        mb.add_rows(&eta[100..]).unwrap();
+        assert_eq!(mb.len(), 200);
+        // The rest of the pass: the 60 left of the first rows, the 100 new.
+        first.extend((0..160).map(|_| mb.next(&mut r)));
+        first.sort_unstable();
+        assert_eq!(first, (0..200).collect::<Vec<_>>());
+        let mut second: Vec<usize> = (0..200).map(|_| mb.next(&mut r)).collect();
+        second.sort_unstable();
+        assert_eq!(second, (0..200).collect::<Vec<_>>());
+        // Not whole rows: refused, the sampler unchanged.
+        let mut two = MotorBabbling::new(eta[..10].to_vec(), 2, 3);
+        assert!(two.add_rows(&[1.0, 2.0, 3.0]).is_err());
+        assert_eq!(two.len(), 5);
     }
 
     #[test]

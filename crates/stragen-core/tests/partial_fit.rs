@@ -158,18 +158,10 @@ fn what_cannot_continue_says_why_and_changes_nothing() {
         let before = fingerprint(&*m);
         let online = m.kind() != "stragen" || m.extras()["prune"].is_null();
         if online {
-            if m.kind() == "stragen" {
-                // STRAGEN's babbling pool takes no new states: refused, naming it.
-                assert_eq!(
-                    refused(m.partial_fit(&other, 10, &mut go).unwrap_err()),
-                    "data"
-                );
-            } else {
-                // Other states of the layout stream in (on a copy: `m` is
-                // checked unchanged below).
-                let mut streamed = m.clone_box();
-                streamed.partial_fit(&other, 10, &mut go).unwrap();
-            }
+            // Other states of the layout stream in, STRAGEN's into its
+            // babbling pool (on a copy: `m` is checked unchanged below).
+            let mut streamed = m.clone_box();
+            streamed.partial_fit(&other, 10, &mut go).unwrap();
             // Interrupted: the model is as it was.
             let err = m.partial_fit(&data, 5000, &mut |done, _| done < 2000);
             assert_eq!(err, Err(StragenError::Interrupted));

@@ -152,6 +152,11 @@ pub(crate) struct Setup {
     /// How nodes move on each column, in learning units
     /// ([`learning_space`]).
     pub space: ColumnSpace,
+    /// Fingerprint of the first data, then of every batch added: a batch
+    /// given again is trained on, not added twice.
+    pub seen: Vec<u64>,
+    /// Fingerprint of the data last given ([`Resumable::data_id`]).
+    pub data_id: u64,
 }
 
 impl Setup {
@@ -216,6 +221,8 @@ impl Setup {
             history,
             history_raw,
             space,
+            seen: vec![data.fingerprint()],
+            data_id: data.fingerprint(),
         })
     }
 
@@ -255,6 +262,34 @@ impl Setup {
         Ok(())
     }
 
+    /// Streaming ([`Resumable::add_states`]): adds `data`'s rows with
+    /// [`Setup::append`] unless a batch with its fingerprint was added
+    /// before, and makes it the data last given. Returns the rows added:
+    /// `None` for a batch seen before, else the first new row and the new
+    /// row count, for the run to extend its sampler with.
+    ///
+    /// # Errors
+    /// As [`Setup::append`]; the setup is then unchanged.
+    pub fn add_batch(&mut self, data: &Data) -> Result<Option<std::ops::Range<usize>>> {
+        let id = data.fingerprint();
+        let added = if self.seen.contains(&id) {
+            None
+        } else {
+            let first = self.n_rows();
+            self.append(data)?;
+            self.seen.push(id);
+            Some(first..self.n_rows())
+        };
+        self.data_id = id;
+        Ok(added)
+    }
+
+    /// Rows of the learning data.
+    #[inline]
+    pub fn n_rows(&self) -> usize {
+        self.learn.len() / self.dim
+    }
+
     /// Row `row` of the learning data.
     #[inline]
     pub fn row(&self, row: usize) -> &[f64] {
@@ -263,7 +298,7 @@ impl Setup {
 
     /// Two random distinct data rows (thesis 4.1 and 5.1 step 1).
     pub fn two_rows(&self, r: &mut Rng) -> [usize; 2] {
-        let n = self.learn.len() / self.dim;
+        let n = self.n_rows();
         let first = below(r, n);
         let second = (first + 1 + below(r, n - 1)) % n;
         [first, second]
@@ -420,10 +455,6 @@ pub(crate) trait SignalStep: Clone {
 #[derive(Debug, Clone)]
 pub(crate) struct SignalRun<T> {
     setup: Setup,
-    /// Fingerprint of the first data, then of every batch added: a batch
-    /// given again is trained on, not added twice.
-    seen: Vec<u64>,
-    data_id: u64,
     rng: Rng,
     order: RandomOrder,
     trainer: T,
@@ -436,8 +467,6 @@ impl<T: SignalStep> SignalRun<T> {
     pub fn new(setup: Setup, data: &Data, rng: Rng, trainer: T, history_every: usize) -> Self {
         SignalRun {
             setup,
-            seen: vec![data.fingerprint()],
-            data_id: data.fingerprint(),
             rng,
             order: RandomOrder::new(data.n_rows()),
             trainer,
@@ -456,19 +485,15 @@ impl<T> SignalRun<T> {
 
 impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
     fn data_id(&self) -> u64 {
-        self.data_id
+        self.setup.data_id
     }
 
     /// Streaming: the new rows join the uniform random order (with
     /// replacement), so the model samples from every state given so far.
     fn add_states(&mut self, data: &Data) -> Result<()> {
-        let id = data.fingerprint();
-        if !self.seen.contains(&id) {
-            self.setup.append(data)?;
-            self.order = RandomOrder::new(self.setup.learn.len() / self.setup.dim);
-            self.seen.push(id);
+        if self.setup.add_batch(data)?.is_some() {
+            self.order = RandomOrder::new(self.setup.n_rows());
         }
-        self.data_id = id;
         Ok(())
     }
 

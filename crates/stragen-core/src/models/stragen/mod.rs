@@ -5,7 +5,7 @@
 pub mod prune;
 
 use super::common::{
-    add_iterations, cannot_continue, check_common, learning_space, resume, Resumable,
+    add_iterations, cannot_continue, check_common, learning_space, resume, Resumable, Setup,
     HISTORY_STREAM,
 };
 use super::{Data, Model, Progress, State};
@@ -15,7 +15,7 @@ use crate::layout::{select_cols, Layout};
 use crate::metrics::{babbling_rows, History};
 use crate::normalize::MinMax;
 use crate::progress::{check_finite_every, run_chunked};
-use crate::sampling::{below, rng, MotorBabbling, Rng};
+use crate::sampling::{rng, MotorBabbling, Rng};
 use crate::{Result, StragenError};
 use prune::{prune_offline, PruneReport};
 use serde_json::{Map, Value};
@@ -174,7 +174,7 @@ impl Stragen {
             false => self.params.prune_iterations.unwrap_or(t_max),
         };
         let grand_total = t_max.saturating_add(prune_iterations);
-        run.train_for(data, t_max, grand_total, progress)?;
+        run.train_for(t_max, grand_total, progress)?;
         if self.params.online {
             self.state = Some(run.state());
             self.prune = None;
@@ -209,11 +209,18 @@ impl Model for Stragen {
     /// Continues an on-line run exactly: Motor Babbling, the generator and
     /// every node's win count go on where they stopped. The learning-rate
     /// schedule is fixed by the first `fit`: with `sigma_f` unset it is
-    /// `2 * t_max / rows` of that fit's `t_max`, so `fit(d, t1)` then
-    /// `partial_fit(d, t2)` equals `fit(d, t1 + t2)` when `sigma_f` is given
-    /// (or equals `2 * t1 / rows`). Off-line models prune after training
-    /// and cannot continue. The history gains a record at the end of every
-    /// call.
+    /// `2 * t_max / rows` of that fit's `t_max` and rows, so `fit(d, t1)`
+    /// then `partial_fit(d, t2)` equals `fit(d, t1 + t2)` when `sigma_f` is
+    /// given (or equals `2 * t1 / rows`). The history gains a record at the
+    /// end of every call.
+    ///
+    /// **Streaming.** Other data of the same layout are new states: they
+    /// are normalised with the first fit's scale and join the Motor-Babbling
+    /// pool of the current pass (and every pass after), then `t` more
+    /// iterations train ([`MotorBabbling::add_rows`]; a batch given again is
+    /// not added twice). Insertion thresholds, `sigma_f` and the history's
+    /// validation samples stay the first fit's. Off-line models prune after
+    /// training and cannot continue, on the same data or new.
     fn partial_fit(&mut self, data: &Data, t: usize, progress: Progress<'_>) -> Result<()> {
         if self.prune.is_some() {
             return Err(cannot_continue(
@@ -282,21 +289,16 @@ impl Model for Stragen {
     }
 }
 
-/// A training run: the data in learning units, Motor Babbling, the
-/// generator, the trainer and the iteration count.
+/// A training run: the states in normalised units and the history's
+/// validation stream (a [`Setup`] whose features are the eta columns, so
+/// that streamed states join it as they join the other models'), Motor
+/// Babbling over the same rows, the generator, the trainer and the
+/// iteration count.
 #[derive(Debug, Clone)]
 struct Run {
-    data_id: u64,
-    layout: Layout,
-    scale: MinMax,
-    /// The data in normalised units, row-major.
-    norm: Vec<f64>,
-    /// The data's eta columns, normalised, row-major (for pruning).
-    eta_rows: Vec<f64>,
+    setup: Setup,
     mb: MotorBabbling,
     rng: Rng,
-    /// The history's validation stream and caches; `None` when it is off.
-    history: Option<HistoryError>,
     trainer: Trainer,
     done: usize,
 }
@@ -320,30 +322,17 @@ impl Run {
         let scale = MinMax::fit(data.raw(), dim);
         let norm = scale.forward(data.raw());
         let n_rows = data.n_rows();
-        let eta_rows = select_cols(&norm, dim, &eta);
-        let mb = MotorBabbling::new(eta_rows.clone(), eta.len(), params.q);
+        let mb = MotorBabbling::new(select_cols(&norm, dim, &eta), eta.len(), params.q);
         let mut r = rng(params.seed);
-
-        let mut net = if brute_force {
-            Network::new_brute_force(dim, eta.clone())
-        } else {
-            Network::new(dim, eta.clone())
-        }
-        .with_space(learning_space(&layout, &scale, &norm));
-        // Two random, distinct samples (thesis 6.1.3).
-        let first = below(&mut r, n_rows);
-        let second = (first + 1 + below(&mut r, n_rows - 1)) % n_rows;
-        for row in [first, second] {
-            net.add_node(&norm[row * dim..(row + 1) * dim], Some(row));
-        }
-        net.connect(0, 1);
+        let space = learning_space(&layout, &scale, &norm);
 
         // Fixed by the first fit's t_max (see `partial_fit`).
         let sigma_f = params
             .sigma_f
             .unwrap_or(2.0 * t_max as f64 / n_rows as f64)
             .max(f64::MIN_POSITIVE);
-        let trainer_metric = net.eta_metric().cloned();
+        // The network's search metric (HistoryError drops a Euclidean one).
+        let trainer_metric = space.metric(&eta);
         let history = (params.history_every > 0).then(|| {
             let rows = babbling_rows(
                 &norm,
@@ -353,7 +342,7 @@ impl Run {
                 params.q,
                 params.seed ^ HISTORY_STREAM,
             );
-            let metric = trainer_metric.as_ref();
+            let metric = Some(&trainer_metric);
             let h = HistoryError::new(
                 data.raw(),
                 &norm,
@@ -371,6 +360,29 @@ impl Run {
                 h
             }
         });
+        let history_raw = match history {
+            Some(_) => data.raw().to_vec(),
+            None => Vec::new(),
+        };
+        let setup = Setup {
+            layout,
+            dim,
+            features: eta.clone(),
+            scale,
+            normalize: true,
+            learn: norm,
+            history,
+            history_raw,
+            space,
+            seen: vec![data.fingerprint()],
+            data_id: data.fingerprint(),
+        };
+        let mut net = setup.network(brute_force);
+        // Two random, distinct samples (thesis 6.1.3).
+        for row in setup.two_rows(&mut r) {
+            net.add_node(setup.row(row), Some(row));
+        }
+        net.connect(0, 1);
         let trainer = Trainer {
             params: params.clone(),
             subgroups,
@@ -382,36 +394,22 @@ impl Run {
             cut: Vec::new(),
         };
         Ok(Run {
-            data_id: data.fingerprint(),
-            layout,
-            scale,
-            norm,
-            eta_rows,
+            setup,
             mb,
             rng: r,
-            history,
             trainer,
             done: 0,
         })
     }
 
-    /// `t` more iterations, progress reported as `done` of `grand_total`
-    /// counted from this call's start.
-    fn train_for(
-        &mut self,
-        data: &Data,
-        t: usize,
-        grand_total: usize,
-        progress: Progress<'_>,
-    ) -> Result<()> {
+    /// `t` more iterations on the run's states, progress reported as
+    /// `done` of `grand_total` counted from this call's start.
+    fn train_for(&mut self, t: usize, grand_total: usize, progress: Progress<'_>) -> Result<()> {
         let (start, end) = (self.done, add_iterations(self.done, t)?);
-        let dim = self.layout.dim();
         let Run {
-            scale,
-            norm,
+            setup,
             mb,
             rng,
-            history,
             trainer,
             ..
         } = self;
@@ -419,7 +417,7 @@ impl Run {
         run_chunked(t, 0, grand_total, progress, |i| {
             let row = mb.next(rng);
             let t = start + i;
-            trainer.step(&norm[row * dim..(row + 1) * dim], row, t);
+            trainer.step(setup.row(row), row, t);
             let done = t + 1;
             check_finite_every(
                 &trainer.net,
@@ -429,8 +427,7 @@ impl Run {
                 "check eps_b, alpha_f and sigma_f",
             )?;
             if every > 0 && (done % every == 0 || done == end) {
-                if let Some(h) = history.as_mut() {
-                    let (err, won) = h.record(&trainer.net, data.raw(), norm, Some(scale));
+                if let Some((err, won)) = setup.history_error(&trainer.net) {
                     trainer.history.record(done, &trainer.net, err, won);
                 }
             }
@@ -448,10 +445,12 @@ impl Run {
         grand_total: usize,
         progress: Progress<'_>,
     ) -> Result<PruneReport> {
+        // The states' eta columns, as Motor Babbling draws them.
+        let eta_rows = select_cols(&self.setup.learn, self.setup.dim, &self.setup.features);
         prune_offline(
             &mut self.trainer.net,
             &mut self.mb,
-            &self.eta_rows,
+            &eta_rows,
             &mut self.rng,
             iterations,
             offset,
@@ -463,17 +462,33 @@ impl Run {
 
 impl Resumable for Run {
     fn data_id(&self) -> u64 {
-        self.data_id
+        self.setup.data_id
     }
 
-    fn train(&mut self, data: &Data, t: usize, progress: Progress<'_>) -> Result<()> {
-        self.train_for(data, t, t, progress)
+    /// Streaming: the new states, normalised with the first fit's scale,
+    /// join the learning rows and the Motor-Babbling pool under the same
+    /// row numbers (a node's origin is its row among all the states given,
+    /// in the order given).
+    fn add_states(&mut self, data: &Data) -> Result<()> {
+        let Some(rows) = self.setup.add_batch(data)? else {
+            return Ok(());
+        };
+        let dim = self.setup.dim;
+        let learn = &self.setup.learn[rows.start * dim..rows.end * dim];
+        // On a copy of the run (see `resume`): an error leaves the model as it was.
+        self.mb
+            .add_rows(&select_cols(learn, dim, &self.setup.features))
+    }
+
+    /// Trains on the run's own states (`_data` was added by `add_states`).
+    fn train(&mut self, _data: &Data, t: usize, progress: Progress<'_>) -> Result<()> {
+        self.train_for(t, t, progress)
     }
 
     fn state(&self) -> State {
         State {
-            layout: self.layout.clone(),
-            scale: self.scale.clone(),
+            layout: self.setup.layout.clone(),
+            scale: self.setup.scale.clone(),
             network: self.trainer.net.clone(),
             history: self.trainer.history.clone(),
         }
