@@ -272,10 +272,7 @@ def test_partial_fit_streams_new_states_and_refuses_loaded_models(cloud, tmp_pat
     streamed = stragen.GNG(features="effector").fit(data, 1000, groups=groups)
     streamed.partial_fit(data[:50] + 100.0, 1000, groups=groups)
     assert streamed.nodes[:, 0].max() > 50, "nodes moved towards the new states"
-    # ...but STRAGEN's Motor Babbling pool does not take new states yet.
-    st = stragen.Stragen(neighborhood="effector", activity=["effector"]).fit(data, 1000, groups=groups)
-    with pytest.raises(InvalidParameterError, match="data"):
-        st.partial_fit(data[:-1], 100, groups=groups)
+    # ...and STRAGEN's Motor Babbling pool (tests/test_streaming.py).
     net.save(tmp_path / "m.json")
     with pytest.raises(InvalidParameterError, match="file"):
         stragen.load(tmp_path / "m.json").partial_fit(data, 100, groups=groups)

@@ -104,12 +104,15 @@ class _Network:
         same layout (new states from a robot or a simulator) are added to
         what the model samples from, then it trains ``t`` more iterations;
         pass only the new states (a batch given again is not added twice).
-        The history keeps measuring on the first data. STRAGEN does not take
-        new states yet (its Motor Babbling pool is fixed by the first fit).
-        Raises ``LayoutError`` for data of another layout, and
-        ``InvalidParameterError`` for a model that cannot continue: loaded
-        from a file (files keep no trainer state), STRAGEN after its
-        off-line pruning phase, or STRAGEN given other data.
+        The history keeps measuring on the first data. STRAGEN adds them to
+        its Motor Babbling pool: they join the current pass and every pass
+        after, in the first fit's normalised units (its insertion distance
+        and ``sigma_f`` stay the first fit's); babbling walks on from the
+        last state, so far new states are reached once the near ones of the
+        pass run out. Raises ``LayoutError`` for data of another layout
+        (the model is left as it was), and ``InvalidParameterError`` for a
+        model that cannot continue: loaded from a file (files keep no
+        trainer state), or STRAGEN after its off-line pruning phase.
         """
         return self._train("partial_fit", data, "t", t, groups, progress)
 
