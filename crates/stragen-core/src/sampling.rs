@@ -124,7 +124,7 @@ impl MotorBabbling {
     pub fn add_rows(&mut self, eta: &[f64]) -> Result<()> {
         let k = self.k.max(1);
         let added = eta.len() / k;
-        if eta.len() % k != 0 {
+        if !eta.len().is_multiple_of(k) {
             return Err(StragenError::param(
                 "data",
                 format!("{} eta values", eta.len()),
