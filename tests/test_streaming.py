@@ -90,10 +90,10 @@ def test_bad_batches_are_refused_and_change_nothing(batch, groups, error, match)
     assert same(net, untouched)
 
 
-def test_an_offline_stragen_takes_no_new_states():
+def test_an_offline_stragen_streams_and_shows_its_map_pruned():
     here = square(1000, 11)
     net = model(online=False).fit(here, 2000, groups=GROUPS)
-    nodes = net.nodes.copy()
-    with pytest.raises(InvalidParameterError, match="off-line"):
-        net.partial_fit(square(100, 12, dx=2.0), 100, groups=GROUPS)
-    assert np.array_equal(net.nodes, nodes)
+    assert not np.any(net.nodes[:, 0] > 1.9)
+    net.partial_fit(square(1000, 12, dx=2.0), 4000, groups=GROUPS)
+    assert np.any(net.nodes[:, 0] > 1.9)
+    assert net.prune_report is not None

@@ -109,10 +109,11 @@ class _Network:
         after, in the first fit's normalised units (its insertion distance
         and ``sigma_f`` stay the first fit's); babbling walks on from the
         last state, so far new states are reached once the near ones of the
-        pass run out. Raises ``LayoutError`` for data of another layout
-        (the model is left as it was), and ``InvalidParameterError`` for a
-        model that cannot continue: loaded from a file (files keep no
-        trainer state), or STRAGEN after its off-line pruning phase.
+        pass run out. An off-line STRAGEN trains its unpruned run on and
+        shows it pruned again, as one ``fit`` of all the iterations would.
+        Raises ``LayoutError`` for data of another layout (the model is left
+        as it was), and ``InvalidParameterError`` for a model that cannot
+        continue: loaded from a file (files keep no trainer state).
         """
         return self._train("partial_fit", data, "t", t, groups, progress)
 

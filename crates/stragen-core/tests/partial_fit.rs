@@ -129,6 +129,29 @@ fn stragen_online_continues_bit_for_bit() {
 }
 
 #[test]
+fn stragen_offline_continues_bit_for_bit_and_prunes_as_one_fit() {
+    let data = two_link(1);
+    for (t1, t2) in [(1000, 4000), (3000, 2000)] {
+        check_split(
+            stragen(Some(4.0), false),
+            stragen(Some(4.0), false),
+            &data,
+            t1,
+            t2,
+        );
+    }
+    // The pruning is the one fit(d, t1 + t2) does, report included.
+    let mut whole = stragen(Some(4.0), false);
+    whole.fit(&data, 5000, &mut go).unwrap();
+    let mut split = stragen(Some(4.0), false);
+    split.fit(&data, 1000, &mut go).unwrap();
+    let first = split.extras()["prune"].clone();
+    split.partial_fit(&data, 4000, &mut go).unwrap();
+    assert_eq!(whole.extras()["prune"], split.extras()["prune"]);
+    assert_ne!(first, split.extras()["prune"]);
+}
+
+#[test]
 fn partial_fit_on_an_untrained_model_is_fit() {
     let data = two_link(2);
     for (mut a, mut b) in [
@@ -156,19 +179,18 @@ fn what_cannot_continue_says_why_and_changes_nothing() {
     for mut m in [gng(), gwr(), stragen(None, true), stragen(None, false)] {
         m.fit(&data, 1500, &mut go).unwrap();
         let before = fingerprint(&*m);
-        let online = m.kind() != "stragen" || m.extras()["prune"].is_null();
-        if online {
-            // Other states of the layout stream in, STRAGEN's into its
-            // babbling pool (on a copy: `m` is checked unchanged below).
-            let mut streamed = m.clone_box();
-            streamed.partial_fit(&other, 10, &mut go).unwrap();
-            // Interrupted: the model is as it was.
-            let err = m.partial_fit(&data, 5000, &mut |done, _| done < 2000);
-            assert_eq!(err, Err(StragenError::Interrupted));
-        } else {
-            // Off-line STRAGEN is pruned: it cannot continue.
-            let msg = m.partial_fit(&data, 10, &mut go).unwrap_err().to_string();
-            assert!(msg.contains("off-line") && msg.contains("fit"), "{msg}");
+        // Other states of the layout stream in, STRAGEN's into its
+        // babbling pool (on a copy: `m` is checked unchanged below).
+        let mut streamed = m.clone_box();
+        streamed.partial_fit(&other, 10, &mut go).unwrap();
+        // Interrupted, in training or (off-line STRAGEN) in the pruning
+        // after it: the model is as it was.
+        let offline = m.kind() == "stragen" && !m.extras()["prune"].is_null();
+        // Pruning reports from the run's iterations on (1500 + 5000).
+        let stops: &[usize] = if offline { &[2000, 6600] } else { &[2000] };
+        for &stop in stops {
+            let err = m.partial_fit(&data, 5000, &mut |done, _| done < stop);
+            assert_eq!(err, Err(StragenError::Interrupted), "{} {stop}", m.kind());
         }
         assert_eq!(fingerprint(&*m), before, "{}", m.kind());
         // A model read back from a file keeps no trainer state.

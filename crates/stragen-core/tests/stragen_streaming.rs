@@ -201,14 +201,14 @@ fn bad_batches_are_refused_and_change_nothing() {
         Data::new(vec![0.1, 0.2, 0.3], layout(3)),
         Err(StragenError::EmptyData(_))
     ));
-    // An off-line STRAGEN is pruned after training: it takes no new states.
+    // An off-line STRAGEN streams as well: its run trains on unpruned, and
+    // the map it shows, pruned again, covers the new states.
     let mut offline = model(false);
     offline.fit(&here, 2000, &mut go).unwrap();
-    let pruned = decided(&offline);
-    let msg = offline
-        .partial_fit(&square(100, 13, 2.0), 100, &mut go)
-        .unwrap_err()
-        .to_string();
-    assert!(msg.contains("off-line"), "{msg}");
-    assert_eq!(decided(&offline), pruned);
+    assert_eq!(right_of(&offline, 1.9), 0);
+    offline
+        .partial_fit(&square(1000, 13, 2.0), 4000, &mut go)
+        .unwrap();
+    assert!(right_of(&offline, 1.9) > 0);
+    assert!(!offline.extras()["prune"].is_null());
 }

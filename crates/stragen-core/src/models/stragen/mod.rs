@@ -119,8 +119,8 @@ pub struct Stragen {
     state: Option<State>,
     /// What the off-line pruning phase removed (off-line models only).
     prune: Option<PruneReport>,
-    /// The run `partial_fit` continues (on-line models; `None` before `fit`,
-    /// after pruning and after `restore`).
+    /// The run `partial_fit` continues, never pruned (`None` before `fit`
+    /// and after `restore`). An off-line model shows a pruned copy of it.
     run: Option<Run>,
 }
 
@@ -169,23 +169,32 @@ impl Stragen {
         progress: Progress<'_>,
     ) -> Result<()> {
         let mut run = Run::start(&self.params, data, t_max, brute_force)?;
-        let prune_iterations = match self.params.online {
-            true => 0,
-            false => self.params.prune_iterations.unwrap_or(t_max),
-        };
-        let grand_total = t_max.saturating_add(prune_iterations);
+        let grand_total = t_max.saturating_add(self.prune_iterations(t_max));
         run.train_for(t_max, grand_total, progress)?;
-        if self.params.online {
-            self.state = Some(run.state());
-            self.prune = None;
-            self.run = Some(run);
-        } else {
-            let report = run.prune(prune_iterations, t_max, grand_total, progress)?;
-            self.state = Some(run.state());
-            self.prune = Some(report);
-            self.run = None;
-        }
+        let (state, prune) = self.shown(&run, progress)?;
+        (self.state, self.prune, self.run) = (Some(state), prune, Some(run));
         Ok(())
+    }
+
+    /// Iterations of the off-line pruning phase after `trained` iterations
+    /// (0 on-line).
+    fn prune_iterations(&self, trained: usize) -> usize {
+        match self.params.online {
+            true => 0,
+            false => self.params.prune_iterations.unwrap_or(trained),
+        }
+    }
+
+    /// What the model shows of `run`: the run itself on-line; off-line, a
+    /// copy pruned as if training ended here (the run goes on unpruned, so
+    /// `fit(d, t1)` then `partial_fit(d, t2)` prunes what `fit(d, t1 + t2)`
+    /// prunes).
+    fn shown(&self, run: &Run, progress: Progress<'_>) -> Result<(State, Option<PruneReport>)> {
+        if self.params.online {
+            return Ok((run.state(), None));
+        }
+        let (state, report) = run.pruned(self.prune_iterations(run.done), progress)?;
+        Ok((state, Some(report)))
     }
 }
 
@@ -219,19 +228,29 @@ impl Model for Stragen {
     /// pool of the current pass (and every pass after), then `t` more
     /// iterations train ([`MotorBabbling::add_rows`]; a batch given again is
     /// not added twice). Insertion thresholds, `sigma_f` and the history's
-    /// validation samples stay the first fit's. Off-line models prune after
-    /// training and cannot continue, on the same data or new.
+    /// validation samples stay the first fit's.
+    ///
+    /// **Off-line.** The run trains on unpruned and the model shows it
+    /// pruned again, with `prune_iterations` (default: every iteration
+    /// trained so far), so the split equals one `fit` here too.
     fn partial_fit(&mut self, data: &Data, t: usize, progress: Progress<'_>) -> Result<()> {
-        if self.prune.is_some() {
-            return Err(cannot_continue(
-                "an off-line STRAGEN is pruned after training and cannot continue; \
-                 call fit, or train with online=True",
-            ));
-        }
-        if resume(&mut self.run, &mut self.state, data, t, progress)? {
+        if self.params.online {
+            if !resume(&mut self.run, &mut self.state, data, t, progress)? {
+                return self.fit(data, t, progress);
+            }
             return Ok(());
         }
-        self.fit(data, t, progress)
+        // On copies: an error (an interrupted pruning) leaves the model as it was.
+        let (mut run, mut state) = (self.run.clone(), self.state.clone());
+        if !resume(&mut run, &mut state, data, t, progress)? {
+            return self.fit(data, t, progress);
+        }
+        let Some(next) = run else {
+            return Err(cannot_continue("the run was lost; call fit"));
+        };
+        let (state, prune) = self.shown(&next, progress)?;
+        (self.state, self.prune, self.run) = (Some(state), prune, Some(next));
+        Ok(())
     }
 
     fn trained(&self) -> Option<&State> {
@@ -437,26 +456,36 @@ impl Run {
         Ok(())
     }
 
-    /// The off-line pruning phase (thesis 6.2.2) after training.
-    fn prune(
-        &mut self,
-        iterations: usize,
-        offset: usize,
-        grand_total: usize,
-        progress: Progress<'_>,
-    ) -> Result<PruneReport> {
+    /// The off-line pruning phase (thesis 6.2.2) after the iterations
+    /// trained so far, on copies of the network, the babbling and the
+    /// generator: the run itself can train on. The pruned state (the
+    /// history as it stands) and the report.
+    fn pruned(&self, iterations: usize, progress: Progress<'_>) -> Result<(State, PruneReport)> {
         // The states' eta columns, as Motor Babbling draws them.
         let eta_rows = select_cols(&self.setup.learn, self.setup.dim, &self.setup.features);
-        prune_offline(
-            &mut self.trainer.net,
-            &mut self.mb,
+        let (mut net, mut mb, mut rng) =
+            (self.trainer.net.clone(), self.mb.clone(), self.rng.clone());
+        let report = prune_offline(
+            &mut net,
+            &mut mb,
             &eta_rows,
-            &mut self.rng,
+            &mut rng,
             iterations,
-            offset,
-            grand_total,
+            self.done,
+            self.done.saturating_add(iterations),
             progress,
-        )
+        )?;
+        Ok((self.state_with(net), report))
+    }
+
+    /// The run's state with `network` in place of its own.
+    fn state_with(&self, network: Network) -> State {
+        State {
+            layout: self.setup.layout.clone(),
+            scale: self.setup.scale.clone(),
+            network,
+            history: self.trainer.history.clone(),
+        }
     }
 }
 
@@ -486,12 +515,7 @@ impl Resumable for Run {
     }
 
     fn state(&self) -> State {
-        State {
-            layout: self.setup.layout.clone(),
-            scale: self.setup.scale.clone(),
-            network: self.trainer.net.clone(),
-            history: self.trainer.history.clone(),
-        }
+        self.state_with(self.trainer.net.clone())
     }
 }
 
