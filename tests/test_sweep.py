@@ -150,6 +150,29 @@ def test_one_worker_two_workers_and_serial_give_the_same_table(serial, cluster, 
     assert tables[0].equals(tables[1]) and tables[0].equals(tables[2])
 
 
+def test_cells_go_several_to_a_task_large_ones_first():
+    from stragen.sweep.cluster import MAX_CHUNK, chunks
+
+    for n, workers in [(1, 2), (12, 2), (80, 2), (200, 2), (10_000, 2), (200, 0), (37, 5)]:
+        sizes = [len(task) for task in chunks(list(range(n)), workers)]
+        assert sum(sizes) == n and sizes == sorted(sizes, reverse=True), (n, workers)
+        assert max(sizes) <= MAX_CHUNK and sizes[-1] == 1
+        assert [c for task in chunks(list(range(n)), workers) for c in task] == list(range(n))
+    assert [len(t) for t in chunks(list(range(200)), 2)][:3] == [16, 16, 16]
+    assert len(chunks(list(range(200)), 2)) < 200 / 4
+
+
+def test_tasks_of_several_cells_give_the_serial_table(cluster, tmp_path):
+    """80 cells on two workers, up to 10 a task, with a scattered dataset
+    file and failing cells among them."""
+    config = {**with_failures(tmp_path), "seeds": 20, "t_max": [200], "measure": {"validation_iterations": 200, "queries": 0}}
+    config["models"][0]["grid"]["p"] = [0.02, 0.03]
+    result = stragen.sweep.run(config, tmp_path / "cluster", scheduler=cluster.scheduler_address, progress=False)
+    reference = stragen.sweep.run(config, tmp_path / "serial", progress=False)
+    assert len(result.rows) == 80 and result.failed == 40
+    assert untimed(result.rows) == untimed(reference.rows)
+
+
 @pytest.mark.parametrize("backend", ["serial", "cluster"])
 def test_a_failing_cell_is_recorded_and_the_rest_complete(cluster, tmp_path, backend):
     config = with_failures(tmp_path)

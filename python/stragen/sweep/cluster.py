@@ -13,17 +13,19 @@ Two ways to get workers, the same code after that:
   (it takes effect in a process that has not yet run a parallel loop: start
   workers with the variable set to be sure).
 
-What travels: a task carries its :class:`~stragen.sweep.cells.Cell` (a few
-hundred bytes). Each worker builds the generated datasets it needs once
-(:func:`stragen.sweep.data.dataset_for`); dataset *files* are read here and
-scattered to every worker once.
+What travels: a task carries a few cells (:class:`~stragen.sweep.cells.Cell`,
+a few hundred bytes each; :func:`chunks` says how many, so that the
+scheduler's cost per task, a few milliseconds of a core the workers share
+on one machine, is paid once for several cells). Each worker builds the
+generated datasets it needs once (:func:`stragen.sweep.data.dataset_for`);
+dataset *files* are read here and scattered to every worker once.
 
 Failures: a cell whose own code fails comes back as a row with
 ``status = "error"`` (:func:`stragen.sweep.measure.run_cell`). A task whose
 worker dies is run again on another worker by the scheduler, so a lost
-worker costs only its running cells; a cell that takes down several workers
+worker costs only its running task's cells; a task that takes down several workers
 (the scheduler's ``allowed-failures``, 3 by default) comes back as
-``status = "lost"`` and runs again when the sweep is resumed. ``retries``
+``status = "lost"`` for each of its cells, which run again when the sweep is resumed. ``retries``
 reruns a task that fails outside the cell's code (arguments that cannot be
 unpickled on the worker, say).
 """
@@ -32,17 +34,53 @@ from __future__ import annotations
 
 import os
 import urllib.parse
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 from stragen.exceptions import InvalidParameterError, SchedulerError
 from stragen.sweep.cells import Cell
 from stragen.sweep.measure import MEASURES, TIMINGS, run_cell
 
-__all__ = ["check_address", "connect", "local_cluster", "run", "RayonThreads", "IgnoreInterrupt", "SCHEMES", "require_dask"]
+__all__ = [
+    "check_address",
+    "chunks",
+    "connect",
+    "local_cluster",
+    "run",
+    "RayonThreads",
+    "IgnoreInterrupt",
+    "SCHEMES",
+    "require_dask",
+]
 
 SCHEMES = ("tcp", "tls", "ws", "wss", "inproc", "ucx")
 """Address schemes of Dask's communication layers."""
+
+GUIDED = 4
+"""A task takes ``1 / (GUIDED * workers)`` of the cells not yet given out
+(guided self-scheduling): large tasks first, while there are many cells,
+single cells at the end, where a large task would leave the other workers
+idle."""
+
+MAX_CHUNK = 16
+"""Most cells in one task (a lost worker costs at most this many)."""
+
+
+def chunks(cells: Sequence[Cell], workers: int) -> list[list[Cell]]:
+    """``cells`` split into tasks, in order: each takes
+    ``ceil(remaining / (GUIDED * workers))`` cells, between 1 and
+    :data:`MAX_CHUNK`."""
+    out, start, share = [], 0, GUIDED * max(workers, 1)
+    while start < len(cells):
+        size = max(1, min(MAX_CHUNK, -(-(len(cells) - start) // share)))
+        out.append(list(cells[start : start + size]))
+        start += size
+    return out
+
+
+def run_cells(cells: list[Cell], data: list[Any]) -> list[dict[str, Any]]:
+    """One task: :func:`~stragen.sweep.measure.run_cell` for each cell, in order."""
+    return [run_cell(cell, d) for cell, d in zip(cells, data, strict=True)]
 
 
 def require_dask() -> Any:
@@ -179,7 +217,7 @@ def run(
     *,
     retries: int = 2,
 ) -> None:
-    """Run ``cells`` as tasks on ``client``'s cluster, calling ``on_row``
+    """Run ``cells`` on ``client``'s cluster, a few a task (:func:`chunks`), calling ``on_row``
     with each row as it comes back (in the order they finish).
 
     ``files`` maps a dataset name to its loaded dataset (the file
@@ -189,30 +227,33 @@ def run(
     distributed = require_dask()
     cells = list(cells)
     scattered = {name: client.scatter(data, broadcast=True, hash=False) for name, data in files.items()}
-    # One graph for every cell (one message to the scheduler, not one a cell).
+    tasks = chunks(cells, len(client.scheduler_info().get("workers", {})))
+    # One graph for every task (one message to the scheduler, not one a task).
     futures = client.map(
-        run_cell,
-        cells,
-        [scattered.get(cell.dataset.name) for cell in cells],
-        key=[f"stragen-cell-{cell.id}" for cell in cells],
+        run_cells,
+        tasks,
+        [[scattered.get(cell.dataset.name) for cell in task] for task in tasks],
+        key=[f"stragen-cells-{task[0].id}-{len(task)}" for task in tasks],
         retries=retries,
         pure=False,
     )
-    pending = {fut.key: (fut, cell) for fut, cell in zip(futures, cells)}
+    pending = {fut.key: (fut, task) for fut, task in zip(futures, tasks)}
     del futures
     try:
-        # Results fetched a batch at a time: one round trip for all the cells finished meanwhile.
+        # Results fetched a batch at a time: one round trip for all the tasks finished meanwhile.
         for batch in distributed.as_completed(list(f for f, _ in pending.values()), loop=client.loop).batches():
             done = [f for f in batch if f.status == "finished"]
             rows = dict(zip((f.key for f in done), client.gather(done))) if done else {}
             for fut in batch:
-                _, cell = pending.pop(fut.key)
+                _, chunk = pending.pop(fut.key)
                 if fut.key in rows:
-                    row = rows[fut.key]
+                    chunk_rows = rows[fut.key]
                 else:  # a task the cluster could not finish (KilledWorker...)
-                    row = _lost_row(cell, fut.exception())
+                    error = fut.exception()
+                    chunk_rows = [_lost_row(cell, error) for cell in chunk]
                 fut.release()
-                on_row(row)
+                for row in chunk_rows:
+                    on_row(row)
     finally:
         if pending:
             client.cancel([f for f, _ in pending.values()])
