@@ -24,7 +24,7 @@ where
     F: Fn(&mut S, &[f64], &mut [T]) + Sync,
 {
     let n = q.len().checked_div(dof).unwrap_or(0);
-    let mut out = vec![fill; n * width];
+    let mut out = filled(n * width, fill);
     if width == 0 || dof == 0 {
         return out;
     }
@@ -33,4 +33,75 @@ where
         .with_min_len(MIN_LEN)
         .for_each_init(init, |s, (o, row)| f(s, row, o));
     out
+}
+
+/// Outputs above which the pages are asked to be huge: 4 MiB.
+const HUGE_BYTES: usize = 1 << 22;
+
+/// `len` copies of `fill`, written by every thread. A batch of 1e6 poses
+/// writes 128 MB: in 4 KiB pages that is 31 000 page faults, which the
+/// threads take one at a time; on Linux the allocation is first advised to
+/// use huge pages (`MADV_HUGEPAGE`, honoured where transparent huge pages
+/// are `always` or `madvise`). Only the speed depends on it.
+fn filled<T: Copy + Send + Sync>(len: usize, fill: T) -> Vec<T> {
+    let mut out: Vec<T> = Vec::with_capacity(len);
+    let bytes = len.saturating_mul(std::mem::size_of::<T>());
+    if bytes >= HUGE_BYTES {
+        advise_huge(out.as_mut_ptr().cast(), bytes);
+    }
+    out.par_extend(rayon::iter::repeat_n(fill, len));
+    out
+}
+
+#[cfg(target_os = "linux")]
+fn advise_huge(start: *mut u8, bytes: usize) {
+    const PAGE: usize = 4096;
+    let first = (start as usize).div_ceil(PAGE) * PAGE;
+    let end = (start as usize + bytes) / PAGE * PAGE;
+    if end > first {
+        // SAFETY: the range lies inside an allocation this function's caller
+        // owns and has not handed out; madvise only advises (an error, or a
+        // kernel without huge pages, changes nothing).
+        unsafe {
+            libc::madvise(first as *mut libc::c_void, end - first, libc::MADV_HUGEPAGE);
+        }
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn advise_huge(_start: *mut u8, _bytes: usize) {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn filled_holds_len_copies_below_and_above_the_huge_page_size() {
+        for len in [0, 1, 1000, HUGE_BYTES / 8 + 3] {
+            let v = filled(len, 1.5f64);
+            assert_eq!(v.len(), len);
+            assert!(v.iter().all(|&x| x == 1.5));
+        }
+    }
+
+    #[test]
+    fn per_row_writes_every_row_at_any_size() {
+        let n = HUGE_BYTES / 16 + 5; // two f64 outputs a row: above the threshold
+        let q: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        let out = per_row(
+            &q,
+            1,
+            2,
+            0.0,
+            || (),
+            |_, row, o| {
+                o[0] = row[0];
+                o[1] = -row[0];
+            },
+        );
+        assert!(out
+            .chunks_exact(2)
+            .enumerate()
+            .all(|(i, o)| o == [i as f64, -(i as f64)]));
+    }
 }
