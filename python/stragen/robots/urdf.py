@@ -43,11 +43,11 @@ ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 
 NO_LINK_GEOMETRY = (
-    "motion planning, path checks and datasets with obstacles need the capsule link geometry of a "
-    "DH robot, which URDF robots do not have (they check collisions with their own geometry: "
-    "robot.collides, stragen.obstacles.collides, stragen.datasets.babble): use a DHRobot for now"
+    "this needs the capsule link geometry of a DH robot, which URDF robots do not have; they check "
+    "collisions with their own geometry (robot.collides, stragen.obstacles.collides and path_collisions, "
+    "stragen.datasets.babble, stragen.motion.MotionPlanner)"
 )
-"""Why a URDF robot is refused where link geometry is needed."""
+"""Why a URDF robot is refused where capsule link geometry is needed."""
 
 
 def _read_text(file: Path) -> str:
