@@ -258,3 +258,20 @@ def test_bad_plan_input(two_link_net):
     with pytest.raises(ShapeError, match=r"goals has shape 1 targets, expected 2"):
         stragen.plan_many(net, [0, 1], [2], method="dijkstra")
     assert len(stragen.plan_many(net, [0, 1], [2, 3], method="dijkstra")) == 2
+
+
+def test_paths_carry_the_groups_and_periods_of_the_last_training():
+    """A map keeps its paths' groups and periods between trainings (shared
+    by its paths, single or batched); a new fit on other columns renews them."""
+    ds = stragen.datasets.two_link(seed=0)
+    net = stragen.GNG(seed=0, features=["effector"], history_every=0).fit(ds, 3000)
+    first = net.plan(0, 1, method="dijkstra")
+    assert first.groups == net.groups and first.periods == net.column_periods
+    batch = stragen.plan_many(net, [0, 2], [1, 3], method="dijkstra")
+    assert all(p.groups == net.groups and p.periods == net.column_periods for p in batch)
+    other = np.column_stack([ds.data, ds.data[:, :1]])  # one more column, other groups
+    groups = {"effector": net.groups["effector"], "extra": [other.shape[1] - 1]}
+    net.fit(other, 3000, groups=groups)
+    again = net.plan(0, 1, method="dijkstra")
+    assert again.groups == net.groups == groups
+    assert len(again.periods) == other.shape[1] and again.states.shape[1] == other.shape[1]

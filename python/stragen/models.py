@@ -51,6 +51,9 @@ class _Network:
     _model: Any
     _kind: str
     _name = "network"
+    #: The map's groups and column periods for the paths it plans, looked up
+    #: once per training (``None``: not yet since the last ``fit``).
+    _path_layout: tuple[dict[str, list[int]], list[float | None]] | None = None
 
     def fit(
         self,
@@ -133,6 +136,7 @@ class _Network:
         units = getattr(data, "column_units", None)
         periods = getattr(data, "column_periods", None)
         callback, close = _progress_callback(progress, f"{self._name} {method}")
+        self._path_layout = None
         try:
             getattr(self._model, method)(array, pairs, t, callback, units, periods)
         finally:
@@ -281,7 +285,14 @@ class _Network:
         from stragen.plan import make_path
 
         raw = self._model.plan(start, goal, list(via), method, criterion)
-        return make_path(self, raw)
+        return make_path(self, raw, *self._layout_for_paths())
+
+    def _layout_for_paths(self) -> tuple[dict[str, list[int]], list[float | None]]:
+        """The groups and column periods every path of this map carries
+        (shared by its paths: looking them up was a third of a path's cost)."""
+        if self._path_layout is None:
+            self._path_layout = (self.groups, self.column_periods)
+        return self._path_layout
 
     def nearest_node(self, target: Any) -> int:
         """The node a target resolves to (a state, ``{group: values}`` or id)."""

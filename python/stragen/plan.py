@@ -278,9 +278,16 @@ def _densify(q: np.ndarray, step: float, kind: str) -> tuple[np.ndarray, np.ndar
     return np.vstack([inner, q[-1:]]), node_rows
 
 
-def make_path(net: Any, raw: dict[str, Any]) -> Path:
+def make_path(
+    net: Any,
+    raw: dict[str, Any],
+    groups: dict[str, list[int]] | None = None,
+    periods: list[float | None] | None = None,
+) -> Path:
     """A :class:`Path` from the core's result dict (which names the method
-    and criterion the core used)."""
+    and criterion the core used). ``groups`` and ``periods``, the map's,
+    are looked up unless given (the map's own plans pass the ones it keeps
+    since its last training: a third of the cost of making a path)."""
     nodes = np.asarray(raw["nodes"], dtype=np.int64)
     return Path(
         nodes=nodes,
@@ -289,8 +296,8 @@ def make_path(net: Any, raw: dict[str, Any]) -> Path:
         method=raw["method"],
         criterion=raw["criterion"],
         energies=raw["energies"],
-        groups=net.groups,
-        periods=list(net.column_periods),
+        groups=net.groups if groups is None else groups,
+        periods=list(net.column_periods) if periods is None else periods,
     )
 
 
@@ -317,6 +324,7 @@ def plan_many(
         raise InvalidParameterError(f"invalid parameter errors = {errors!r}: 'raise' or 'none'")
     # A 2-D array of states or any sequence of targets: one target per item.
     results = net._model.plan_many(list(starts), list(goals), method, criterion)
+    groups, periods = net._layout_for_paths()
     out: list[Path | None] = []
     for k, r in enumerate(results):
         if isinstance(r, BaseException):
@@ -324,5 +332,5 @@ def plan_many(
                 raise type(r)(f"pair {k}: {r}") from None
             out.append(None)
         else:
-            out.append(make_path(net, r))
+            out.append(make_path(net, r, groups, periods))
     return out
