@@ -154,3 +154,14 @@ def test_simulate_takes_a_limits_file(tmp_path, capsys):
     )
     assert json.loads(report.read_text())["limits_held"] is False
     assert code in (0, 1)
+
+
+def test_datasets_record_the_limits_the_robot_has():
+    from stragen import datasets
+
+    panda = load_robot(PANDA, tip="panda_hand")
+    table = datasets.uniform(panda, 10, seed=0).meta["table"]
+    assert [row["amax"] for row in table] == FRANKA_AMAX
+    assert [row["vmax"] for row in table] == panda.vmax.tolist()
+    iiwa = datasets.uniform(load_robot(IIWA), 10, seed=0).meta["table"]
+    np.testing.assert_allclose(np.degrees([row["vmax"] for row in iiwa]), [85, 85, 100, 75, 130, 135, 135])

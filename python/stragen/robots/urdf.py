@@ -382,8 +382,10 @@ class UrdfRobot(SolvesIk):
             ) from None
 
     def table(self) -> list[dict[str, Any]]:
-        """The joint variables as a list of dicts (name, type, limits, rates)."""
-        vmax = self._chain.vmax
+        """The joint variables as a list of dicts (name, type, limits, rates:
+        the robot's, limits file included)."""
+        vmax = self._chain.vmax if self._vmax is None else self._vmax.tolist()
+        amax = [None] * self.dof if self._amax is None else self._amax.tolist()
         effort = self._chain.effort
         return [
             {
@@ -391,6 +393,7 @@ class UrdfRobot(SolvesIk):
                 "type": kind,
                 "qlim": tuple(float(v) for v in self._qlim[i]),
                 "vmax": vmax[i],
+                "amax": amax[i],
                 "effort": effort[i],
             }
             for i, (name, kind) in enumerate(zip(self._joint_names, self._types, strict=True))
