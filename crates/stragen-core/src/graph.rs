@@ -320,6 +320,7 @@ impl Network {
     /// Moves node `i` a fraction `rate` of the way towards `x`: the whole
     /// weight vector, `w += rate * (x - w)`, along the shorter arc on a
     /// periodic column of the network's space ([`Network::with_space`]).
+    #[inline]
     pub fn move_toward(&mut self, i: usize, x: &[f64], rate: f64) {
         let dim = self.dim;
         self.space
@@ -328,6 +329,7 @@ impl Network {
         self.sync_index(i);
     }
 
+    #[inline]
     fn sync_index(&mut self, i: usize) {
         let dim = self.dim;
         for (slot, &c) in self.eta_buf.iter_mut().zip(&self.eta) {

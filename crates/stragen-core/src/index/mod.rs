@@ -323,6 +323,7 @@ impl Grid {
         }
     }
 
+    #[inline]
     fn cell_of(&self, p: &[f64]) -> usize {
         if self.metric.is_some() {
             return self.wrapped_cell_of(p);
@@ -358,6 +359,7 @@ impl Grid {
 
     /// Records that id `id` now sits at `p`; touches the cells only when it
     /// changed cell.
+    #[inline]
     pub fn update(&mut self, id: usize, p: &[f64]) {
         if self.cell_of(p) as u32 != self.slot[id].0 {
             self.remove(id);
@@ -751,6 +753,7 @@ impl Index {
     }
 
     /// Moves point `id` to `p`.
+    #[inline]
     pub fn set(&mut self, id: usize, p: &[f64]) {
         let dim = self.dim;
         self.coords[id * dim..(id + 1) * dim].copy_from_slice(&p[..dim]);

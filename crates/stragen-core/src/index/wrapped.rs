@@ -155,6 +155,7 @@ impl Grid {
     }
 
     /// The flat cell of point `p`.
+    #[inline(never)]
     pub(super) fn wrapped_cell_of(&self, p: &[f64]) -> usize {
         let mut flat = 0;
         for (a, &x) in p.iter().enumerate().take(self.dim) {
