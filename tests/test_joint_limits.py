@@ -120,10 +120,11 @@ def test_a_dh_table_takes_no_limits_file(tmp_path):
 
 
 def test_every_shipped_file_reads_and_names_its_robot():
-    for file in sorted(SHIPPED.glob("*.toml")):
-        from stragen.robots.joint_limits import read_limits
-        import tomllib
+    import tomllib
 
+    from stragen.robots.joint_limits import read_limits
+
+    for file in sorted(SHIPPED.glob("*.toml")):
         raw = tomllib.loads(file.read_text())
         assert raw["robot"] == file.stem and raw["source"]
         joints = list(raw["joint_limits"])

@@ -285,7 +285,7 @@ class _Network:
         from stragen.plan import make_path
 
         raw = self._model.plan(start, goal, list(via), method, criterion)
-        return make_path(self, raw, *self._layout_for_paths())
+        return make_path(raw, *self._layout_for_paths())
 
     def _layout_for_paths(self) -> tuple[dict[str, list[int]], list[float | None]]:
         """The groups and column periods every path of this map carries

@@ -278,16 +278,11 @@ def _densify(q: np.ndarray, step: float, kind: str) -> tuple[np.ndarray, np.ndar
     return np.vstack([inner, q[-1:]]), node_rows
 
 
-def make_path(
-    net: Any,
-    raw: dict[str, Any],
-    groups: dict[str, list[int]] | None = None,
-    periods: list[float | None] | None = None,
-) -> Path:
+def make_path(raw: dict[str, Any], groups: dict[str, list[int]], periods: list[float | None]) -> Path:
     """A :class:`Path` from the core's result dict (which names the method
-    and criterion the core used). ``groups`` and ``periods``, the map's,
-    are looked up unless given (the map's own plans pass the ones it keeps
-    since its last training: a third of the cost of making a path)."""
+    and criterion the core used), with the map's ``groups`` and column
+    ``periods`` (what ``net._layout_for_paths()`` keeps since its last
+    training: looking them up per path was a third of the cost)."""
     nodes = np.asarray(raw["nodes"], dtype=np.int64)
     return Path(
         nodes=nodes,
@@ -296,8 +291,8 @@ def make_path(
         method=raw["method"],
         criterion=raw["criterion"],
         energies=raw["energies"],
-        groups=net.groups if groups is None else groups,
-        periods=list(net.column_periods) if periods is None else periods,
+        groups=groups,
+        periods=periods,
     )
 
 
@@ -332,5 +327,5 @@ def plan_many(
                 raise type(r)(f"pair {k}: {r}") from None
             out.append(None)
         else:
-            out.append(make_path(net, r, groups, periods))
+            out.append(make_path(r, groups, periods))
     return out

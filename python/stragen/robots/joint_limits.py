@@ -92,10 +92,21 @@ def read_limits(path: str | Path, robot: str, joints: Sequence[str], ignored: Se
         is not a positive finite number; each names the file and the entry.
     """
     file = Path(path)
+    return _limits_from(_parse(file), file, robot, joints, ignored)
+
+
+def _parse(file: Path) -> dict[str, Any]:
+    """The TOML table of a limits file."""
     try:
-        raw = tomllib.loads(file.read_bytes().decode("utf-8"))
+        return tomllib.loads(file.read_bytes().decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise FileFormatError(f"corrupt limits file {file}: {exc}") from None
+
+
+def _limits_from(
+    raw: dict[str, Any], file: Path, robot: str, joints: Sequence[str], ignored: Sequence[str]
+) -> JointLimits:
+    """What :func:`read_limits` reads from ``file``'s table ``raw``."""
     unknown = sorted(set(raw) - _KEYS)
     if unknown:
         raise InvalidParameterError(f"{file}: unknown keys {unknown}; a limits file has {sorted(_KEYS)}")
@@ -135,7 +146,7 @@ def shipped_limits(robot: str, joints: Sequence[str], ignored: Sequence[str] = (
     file = SHIPPED / f"{robot}.toml"
     if not file.is_file():
         return None
-    listed = tomllib.loads(file.read_text(encoding="utf-8")).get("joint_limits", {})
-    if not set(listed) <= set(joints) | set(ignored):
+    raw = _parse(file)
+    if not set(raw.get("joint_limits", {})) <= set(joints) | set(ignored):
         return None
-    return read_limits(file, robot, joints, ignored)
+    return _limits_from(raw, file, robot, joints, ignored)

@@ -630,11 +630,13 @@ mod tests {
 
     /// The brute-force best two of `q`, as a starting best.
     fn tree_best(pts: &[f64], dim: usize, q: &[f64]) -> BestTwo {
-        let mut best = BestTwo::EMPTY;
-        for (i, p) in pts.chunks_exact(dim).enumerate() {
-            best.offer(sq_dist(p, q), i);
+        let nt = brute_nearest_two(pts, dim, q).unwrap();
+        BestTwo {
+            d1: nt.first_sq,
+            i1: nt.first,
+            d2: nt.second_sq,
+            i2: nt.second,
         }
-        best
     }
 
     #[test]
