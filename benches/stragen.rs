@@ -5,9 +5,10 @@
 //! - `step_vs_size`: the cost of one training step (Motor Babbling off: Q = 1,
 //!   so the draw is uniform) on a map of n nodes over a 3-D eta group, with the
 //!   grid index and with the brute-force scan.
-//! - `history`: the default `fit` (a history record every 500 iterations on
-//!   1000 validation samples) against the same fit with the history off, for
-//!   STRAGEN and for GNG on the effector (two-link cloud, 40000 iterations).
+//! - `history`: the default `fit` (log-spaced history records from iteration
+//!   500 on, 1000 validation samples each), the thesis's schedule (a record
+//!   every 500 iterations) and the same fit with the history off, for STRAGEN
+//!   and for GNG on the effector (two-link cloud, 40000 iterations).
 
 #[path = "../crates/stragen-core/tests/common/mod.rs"]
 mod common;
@@ -114,19 +115,24 @@ fn step_vs_size(c: &mut Criterion) {
     group.finish();
 }
 
-/// What the history costs: default `fit` against `history_every = 0`.
+/// What the history costs: default `fit`, the thesis's uniform schedule and
+/// `history_every = 0`.
 fn history(c: &mut Criterion) {
     let data = two_link(0);
     let mut group = c.benchmark_group("history");
     group
         .sample_size(20)
         .measurement_time(Duration::from_secs(5));
-    for every in [500usize, 0] {
-        let tag = if every > 0 { "default" } else { "off" };
+    for (tag, every, spacing) in [
+        ("default", 500, "log"),
+        ("uniform", 500, "uniform"),
+        ("off", 0, "log"),
+    ] {
         group.bench_function(format!("stragen_40k_{tag}"), |b| {
             b.iter(|| {
                 let mut m = Stragen::new(StragenParams {
                     history_every: every,
+                    history_spacing: spacing.into(),
                     ..Default::default()
                 })
                 .unwrap();
@@ -139,6 +145,7 @@ fn history(c: &mut Criterion) {
                 let mut m = GngModel::new(GngParams {
                     features: vec!["effector".into()],
                     history_every: every,
+                    history_spacing: spacing.into(),
                     ..Default::default()
                 })
                 .unwrap();

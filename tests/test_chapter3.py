@@ -48,7 +48,7 @@ def test_learns_the_annulus_and_the_error_drops(ring, name):
     # Nearly every unit on the annulus (a grid keeps a few inside the hole).
     assert np.mean((radii(net) > 0.9) & (radii(net) < 2.1)) > 0.9
     h = net.history
-    assert h["iteration"].tolist() == list(range(500, 20_001, 500))
+    assert h["iteration"].tolist() == [500, 1000, 1500, 2000, 3000, 4000, 6000, 8000, 12_000, 16_000, 20_000]
     assert h["validation_error"][-1] < 0.7 * h["validation_error"][0]
     err = net.validation_error(ring, 3_000, groups=GROUPS)
     assert 0 < err < 0.3

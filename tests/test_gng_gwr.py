@@ -44,7 +44,8 @@ def test_gng_grows_202_nodes_in_40000_signals(data, features):
     # Every node has an edge (nodes left without edges are removed).
     assert set(np.unique(net.edges)) == set(range(202))
     h = net.history
-    assert h["iteration"].tolist() == list(range(500, 40_001, 500))
+    # The default schedule: log-spaced from 500 (history_spacing="log").
+    assert h["iteration"].tolist() == [500, 1000, 1500, 2000, 3000, 4000, 6000, 8000, 12_000, 16_000, 24_000, 32_000, 40_000]
     assert h["nodes"][-1] == 202
     assert h["capped_at"] is None
     err = net.validation_error(data, 5_000, groups=GROUPS)
@@ -69,7 +70,7 @@ def test_gwr_runs_and_reports(data):
     assert net.nodes.shape == (net.n_nodes, 6)
     assert net.edges.shape == (net.n_edges, 2) and net.edges.dtype == np.int64
     h = net.history
-    assert len(h["iteration"]) == len(h["nodes"]) == len(h["edges"]) == 80
+    assert len(h["iteration"]) == len(h["nodes"]) == len(h["edges"]) == 13
     assert h["nodes"][-1] == net.n_nodes and h["edges"][-1] == net.n_edges
     assert h["validation_error"][-1] < h["validation_error"][0]
     assert 0 < net.validation_error(data, 5_000, groups=GROUPS) < 0.5

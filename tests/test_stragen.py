@@ -125,11 +125,25 @@ def test_same_result_at_any_thread_count():
 
 
 def test_history_records_every_interval(cloud):
-    net = fitted(cloud, t_max=4000, history_every=500)
+    net = fitted(cloud, t_max=4000, history_every=500, history_spacing="uniform")
     h = net.history
     assert h["iteration"].tolist() == list(range(500, 4001, 500))
     assert h["nodes"][-1] == net.n_nodes and h["edges"][-1] == net.n_edges
     assert np.all(np.isfinite(h["validation_error"])) and h["capped_at"] is None
+
+
+def test_log_history_keeps_the_uniform_records_at_its_iterations(cloud):
+    """The default schedule takes a subset of the thesis's records, each the
+    same number: the history never changes the map, and a record is exact."""
+    log = fitted(cloud, t_max=5000, history_every=250).history
+    uniform = fitted(cloud, t_max=5000, history_every=250, history_spacing="uniform").history
+    assert log["iteration"].tolist() == [250, 500, 750, 1000, 1500, 2000, 3000, 4000, 5000]
+    at = np.searchsorted(uniform["iteration"], log["iteration"])
+    assert np.array_equal(uniform["iteration"][at], log["iteration"])
+    for key in ("nodes", "edges", "validation_error", "validation_error_winner"):
+        assert np.array_equal(np.asarray(uniform[key])[at], np.asarray(log[key])), key
+    with pytest.raises(InvalidParameterError, match="history_spacing"):
+        stragen.Stragen(history_spacing="linear")
 
 
 def test_max_nodes_caps_growth(cloud):

@@ -18,7 +18,11 @@ def square(n: int, seed: int, dx: float = 0.0) -> np.ndarray:
 
 
 def model(**kw) -> stragen.Stragen:
-    return stragen.Stragen(p=0.05, sigma_f=8.0, history_every=500, history_samples=200, seed=3, **kw)
+    # A uniform history: every call below ends on a record, so runs split
+    # into calls record what one call does.
+    return stragen.Stragen(
+        p=0.05, sigma_f=8.0, history_every=500, history_spacing="uniform", history_samples=200, seed=3, **kw
+    )
 
 
 def fitted(data: np.ndarray, t: int) -> stragen.Stragen:

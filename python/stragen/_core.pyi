@@ -43,6 +43,7 @@ class _StragenParams(TypedDict, total=False):
     max_nodes: int | None
     history_every: int | None
     history_samples: int | None
+    history_spacing: str | None
     omega: float | None
     seed: int | None
 # </generated>
@@ -61,6 +62,7 @@ class _GngParams(TypedDict, total=False):
     validation_group: str | None
     history_every: int | None
     history_samples: int | None
+    history_spacing: str | None
     seed: int | None
 # </generated>
 # <generated stub="gwr">
@@ -82,6 +84,7 @@ class _GwrParams(TypedDict, total=False):
     validation_group: str | None
     history_every: int | None
     history_samples: int | None
+    history_spacing: str | None
     seed: int | None
 # </generated>
 # <generated stub="neural_gas">
@@ -97,6 +100,7 @@ class _NeuralGasParams(TypedDict, total=False):
     validation_group: str | None
     history_every: int | None
     history_samples: int | None
+    history_spacing: str | None
     seed: int | None
 # </generated>
 # <generated stub="chl">
@@ -107,6 +111,7 @@ class _ChlParams(TypedDict, total=False):
     validation_group: str | None
     history_every: int | None
     history_samples: int | None
+    history_spacing: str | None
     seed: int | None
 # </generated>
 # <generated stub="trn">
@@ -124,6 +129,7 @@ class _TrnParams(TypedDict, total=False):
     validation_group: str | None
     history_every: int | None
     history_samples: int | None
+    history_spacing: str | None
     seed: int | None
 # </generated>
 # <generated stub="gcs">
@@ -141,6 +147,7 @@ class _GcsParams(TypedDict, total=False):
     validation_group: str | None
     history_every: int | None
     history_samples: int | None
+    history_spacing: str | None
     seed: int | None
 # </generated>
 # <generated stub="som">
@@ -157,6 +164,7 @@ class _SomParams(TypedDict, total=False):
     validation_group: str | None
     history_every: int | None
     history_samples: int | None
+    history_spacing: str | None
     seed: int | None
 # </generated>
 

@@ -384,10 +384,16 @@ class Stragen(_Network):
         Cap on the number of nodes; once reached the winner adapts instead. `None`: no
         cap.
     history_every : int, default 500
-        Iterations between history records; 0 disables the history. Default 500.
+        Iterations to the first history record, the unit of the others; 0 disables the
+        history. Default 500.
     history_samples : int, default 1000
         Motor-Babbling samples of the validation error in each history record. Default
         1000.
+    history_spacing : str, default "log"
+        When the history records: `"log"` (the default) at `history_every` times 1, 2,
+        3, 4, 6, 8, 12, 16, ... (the powers of two and three times them), `"uniform"` at
+        every multiple of `history_every` (the thesis's Figures 34-36); both at the end
+        of every training call.
     omega : float, default 1.5
         omega in the on-line pruning threshold chi = mean + omega * std. Default 1.5
         (thesis 6.3.1).
@@ -412,6 +418,7 @@ class Stragen(_Network):
         max_nodes: int | None = None,
         history_every: int = 500,
         history_samples: int = 1000,
+        history_spacing: str = "log",
         omega: float = 1.5,
         seed: int = 0,
     ) -> None:
@@ -430,6 +437,7 @@ class Stragen(_Network):
                 "max_nodes": max_nodes,
                 "history_every": history_every,
                 "history_samples": history_samples,
+                "history_spacing": history_spacing,
                 "omega": omega,
                 "seed": seed,
             },
@@ -488,10 +496,16 @@ class GNG(_Network):
         Group the history's validation error is measured on. `None` (the default):
         `"effector"` when the data has that group, else the features.
     history_every : int, default 500
-        Iterations between history records; 0 disables the history. Default 500.
+        Iterations to the first history record, the unit of the others; 0 disables the
+        history. Default 500.
     history_samples : int, default 1000
         Motor-Babbling samples of the validation error in each history record. Default
         1000.
+    history_spacing : str, default "log"
+        When the history records: `"log"` (the default) at `history_every` times 1, 2,
+        3, 4, 6, 8, 12, 16, ... (the powers of two and three times them), `"uniform"` at
+        every multiple of `history_every` (the thesis's Figures 34-36); both at the end
+        of every training call.
     seed : int, default 0
         Seed of the random generator. Default 0.
     """
@@ -514,6 +528,7 @@ class GNG(_Network):
         validation_group: str | None = None,
         history_every: int = 500,
         history_samples: int = 1000,
+        history_spacing: str = "log",
         seed: int = 0,
     ) -> None:
         self._model = _core.Model.new(
@@ -532,6 +547,7 @@ class GNG(_Network):
                 "validation_group": validation_group,
                 "history_every": history_every,
                 "history_samples": history_samples,
+                "history_spacing": history_spacing,
                 "seed": seed,
             },
         )
@@ -594,10 +610,16 @@ class GWR(_Network):
         Group the history's validation error is measured on. `None` (the default):
         `"effector"` when the data has that group, else the features.
     history_every : int, default 500
-        Iterations between history records; 0 disables the history. Default 500.
+        Iterations to the first history record, the unit of the others; 0 disables the
+        history. Default 500.
     history_samples : int, default 1000
         Motor-Babbling samples of the validation error in each history record. Default
         1000.
+    history_spacing : str, default "log"
+        When the history records: `"log"` (the default) at `history_every` times 1, 2,
+        3, 4, 6, 8, 12, 16, ... (the powers of two and three times them), `"uniform"` at
+        every multiple of `history_every` (the thesis's Figures 34-36); both at the end
+        of every training call.
     seed : int, default 0
         Seed of the random generator. Default 0.
     """
@@ -624,6 +646,7 @@ class GWR(_Network):
         validation_group: str | None = None,
         history_every: int = 500,
         history_samples: int = 1000,
+        history_spacing: str = "log",
         seed: int = 0,
     ) -> None:
         self._model = _core.Model.new(
@@ -646,6 +669,7 @@ class GWR(_Network):
                 "validation_group": validation_group,
                 "history_every": history_every,
                 "history_samples": history_samples,
+                "history_spacing": history_spacing,
                 "seed": seed,
             },
         )
@@ -697,10 +721,16 @@ class SOM(_Network):
         Group the history's validation error is measured on. `None` (the default):
         `"effector"` when the data has that group, else the features.
     history_every : int, default 500
-        Iterations between history records; 0 disables the history. Default 500.
+        Iterations to the first history record, the unit of the others; 0 disables the
+        history. Default 500.
     history_samples : int, default 1000
         Motor-Babbling samples of the validation error in each history record. Default
         1000.
+    history_spacing : str, default "log"
+        When the history records: `"log"` (the default) at `history_every` times 1, 2,
+        3, 4, 6, 8, 12, 16, ... (the powers of two and three times them), `"uniform"` at
+        every multiple of `history_every` (the thesis's Figures 34-36); both at the end
+        of every training call.
     seed : int, default 0
         Seed of the random generator. Default 0.
     """
@@ -722,6 +752,7 @@ class SOM(_Network):
         validation_group: str | None = None,
         history_every: int = 500,
         history_samples: int = 1000,
+        history_spacing: str = "log",
         seed: int = 0,
     ) -> None:
         self._model = _core.Model.new(
@@ -739,6 +770,7 @@ class SOM(_Network):
                 "validation_group": validation_group,
                 "history_every": history_every,
                 "history_samples": history_samples,
+                "history_spacing": history_spacing,
                 "seed": seed,
             },
         )
@@ -786,10 +818,16 @@ class NeuralGas(_Network):
         Group the history's validation error is measured on. `None` (the default):
         `"effector"` when the data has that group, else the features.
     history_every : int, default 500
-        Iterations between history records; 0 disables the history. Default 500.
+        Iterations to the first history record, the unit of the others; 0 disables the
+        history. Default 500.
     history_samples : int, default 1000
         Motor-Babbling samples of the validation error in each history record. Default
         1000.
+    history_spacing : str, default "log"
+        When the history records: `"log"` (the default) at `history_every` times 1, 2,
+        3, 4, 6, 8, 12, 16, ... (the powers of two and three times them), `"uniform"` at
+        every multiple of `history_every` (the thesis's Figures 34-36); both at the end
+        of every training call.
     seed : int, default 0
         Seed of the random generator. Default 0.
     """
@@ -810,6 +848,7 @@ class NeuralGas(_Network):
         validation_group: str | None = None,
         history_every: int = 500,
         history_samples: int = 1000,
+        history_spacing: str = "log",
         seed: int = 0,
     ) -> None:
         self._model = _core.Model.new(
@@ -826,6 +865,7 @@ class NeuralGas(_Network):
                 "validation_group": validation_group,
                 "history_every": history_every,
                 "history_samples": history_samples,
+                "history_spacing": history_spacing,
                 "seed": seed,
             },
         )
@@ -862,10 +902,16 @@ class CHL(_Network):
         Group the history's validation error is measured on. `None` (the default):
         `"effector"` when the data has that group, else the features.
     history_every : int, default 500
-        Iterations between history records; 0 disables the history. Default 500.
+        Iterations to the first history record, the unit of the others; 0 disables the
+        history. Default 500.
     history_samples : int, default 1000
         Motor-Babbling samples of the validation error in each history record. Default
         1000.
+    history_spacing : str, default "log"
+        When the history records: `"log"` (the default) at `history_every` times 1, 2,
+        3, 4, 6, 8, 12, 16, ... (the powers of two and three times them), `"uniform"` at
+        every multiple of `history_every` (the thesis's Figures 34-36); both at the end
+        of every training call.
     seed : int, default 0
         Seed of the random generator. Default 0.
     """
@@ -881,6 +927,7 @@ class CHL(_Network):
         validation_group: str | None = None,
         history_every: int = 500,
         history_samples: int = 1000,
+        history_spacing: str = "log",
         seed: int = 0,
     ) -> None:
         self._model = _core.Model.new(
@@ -892,6 +939,7 @@ class CHL(_Network):
                 "validation_group": validation_group,
                 "history_every": history_every,
                 "history_samples": history_samples,
+                "history_spacing": history_spacing,
                 "seed": seed,
             },
         )
@@ -943,10 +991,16 @@ class TRN(_Network):
         Group the history's validation error is measured on. `None` (the default):
         `"effector"` when the data has that group, else the features.
     history_every : int, default 500
-        Iterations between history records; 0 disables the history. Default 500.
+        Iterations to the first history record, the unit of the others; 0 disables the
+        history. Default 500.
     history_samples : int, default 1000
         Motor-Babbling samples of the validation error in each history record. Default
         1000.
+    history_spacing : str, default "log"
+        When the history records: `"log"` (the default) at `history_every` times 1, 2,
+        3, 4, 6, 8, 12, 16, ... (the powers of two and three times them), `"uniform"` at
+        every multiple of `history_every` (the thesis's Figures 34-36); both at the end
+        of every training call.
     seed : int, default 0
         Seed of the random generator. Default 0.
     """
@@ -969,6 +1023,7 @@ class TRN(_Network):
         validation_group: str | None = None,
         history_every: int = 500,
         history_samples: int = 1000,
+        history_spacing: str = "log",
         seed: int = 0,
     ) -> None:
         self._model = _core.Model.new(
@@ -987,6 +1042,7 @@ class TRN(_Network):
                 "validation_group": validation_group,
                 "history_every": history_every,
                 "history_samples": history_samples,
+                "history_spacing": history_spacing,
                 "seed": seed,
             },
         )
@@ -1041,10 +1097,16 @@ class GCS(_Network):
         Group the history's validation error is measured on. `None` (the default):
         `"effector"` when the data has that group, else the features.
     history_every : int, default 500
-        Iterations between history records; 0 disables the history. Default 500.
+        Iterations to the first history record, the unit of the others; 0 disables the
+        history. Default 500.
     history_samples : int, default 1000
         Motor-Babbling samples of the validation error in each history record. Default
         1000.
+    history_spacing : str, default "log"
+        When the history records: `"log"` (the default) at `history_every` times 1, 2,
+        3, 4, 6, 8, 12, 16, ... (the powers of two and three times them), `"uniform"` at
+        every multiple of `history_every` (the thesis's Figures 34-36); both at the end
+        of every training call.
     seed : int, default 0
         Seed of the random generator. Default 0.
     """
@@ -1067,6 +1129,7 @@ class GCS(_Network):
         validation_group: str | None = None,
         history_every: int = 500,
         history_samples: int = 1000,
+        history_spacing: str = "log",
         seed: int = 0,
     ) -> None:
         self._model = _core.Model.new(
@@ -1085,6 +1148,7 @@ class GCS(_Network):
                 "validation_group": validation_group,
                 "history_every": history_every,
                 "history_samples": history_samples,
+                "history_spacing": history_spacing,
                 "seed": seed,
             },
         )

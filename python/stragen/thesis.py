@@ -55,6 +55,11 @@ TRAJECTORY = {
 #: calibrated the same way on the 778 nodes of thesis 7.1.1 (see the README).
 P = {"two-link": None, "puma560": 0.0428}
 
+#: The history of Figures 34-36 and Table 8: a record every 500 iterations.
+#: The models' default is log-spaced (the history schedule in
+#: docs/thesis-readings.md, "Defaults the thesis leaves open").
+HISTORY = {"history_every": 500, "history_spacing": "uniform"}
+
 
 #: How each model is trained, in the report's tables.
 _SETTINGS = {
@@ -133,19 +138,12 @@ def train_all(
     data_deg = dataclasses.replace(data_deg, periods={})
     schedule = _schedule(robot, quick)
     iters = validation_iterations or (4_000 if quick else 40_000)
+    stragen = dict(neighborhood="effector", activity=["effector"], p=P[robot], seed=seed, **HISTORY)
     specs: list[tuple[str, Any, Any]] = [
-        ("GNG", GNG(seed=seed), data_deg),
-        ("GWR", GWR(features=["effector"], seed=seed), data_rad),
-        (
-            "STRAGEN on-line",
-            Stragen(neighborhood="effector", activity=["effector"], online=True, p=P[robot], seed=seed),
-            data_rad,
-        ),
-        (
-            "STRAGEN off-line",
-            Stragen(neighborhood="effector", activity=["effector"], online=False, p=P[robot], seed=seed),
-            data_rad,
-        ),
+        ("GNG", GNG(seed=seed, **HISTORY), data_deg),
+        ("GWR", GWR(features=["effector"], seed=seed, **HISTORY), data_rad),
+        ("STRAGEN on-line", Stragen(online=True, **stragen), data_rad),
+        ("STRAGEN off-line", Stragen(online=False, **stragen), data_rad),
     ]
     runs = []
     for name, net, data in specs:
@@ -398,9 +396,11 @@ def sweep_config(seeds: int, quick: bool = False) -> dict[str, Any]:
         degrees = f"{robot}, degrees"
         datasets.append({"name": degrees, "robot": robot, "degrees": True, "periods": False})
         datasets.append({"name": robot, "robot": robot, "periods": False})
-        models.append({"model": "gng", "datasets": [degrees], "t_max": schedule["GNG"]})
-        models.append({"model": "gwr", "params": {"features": ["effector"]}, "datasets": [robot], "t_max": schedule["GWR"]})
-        stragen: dict[str, Any] = {"neighborhood": "effector", "activity": ["effector"]}
+        models.append({"model": "gng", "params": dict(HISTORY), "datasets": [degrees], "t_max": schedule["GNG"]})
+        models.append(
+            {"model": "gwr", "params": {"features": ["effector"], **HISTORY}, "datasets": [robot], "t_max": schedule["GWR"]}
+        )
+        stragen: dict[str, Any] = {"neighborhood": "effector", "activity": ["effector"], **HISTORY}
         if P[robot] is not None:
             stragen["p"] = P[robot]
         for name, online in (("STRAGEN on-line", True), ("STRAGEN off-line", False)):

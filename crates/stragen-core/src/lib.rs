@@ -67,6 +67,7 @@ pub mod filter;
 pub mod geometry;
 pub mod graph;
 pub mod history_error;
+pub mod history_schedule;
 pub mod index;
 pub mod layout;
 pub mod metrics;

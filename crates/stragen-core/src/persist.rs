@@ -265,7 +265,13 @@ pub fn from_json(text: &str) -> Result<Box<dyn Model>> {
     if !KINDS.iter().any(|k| k.name == kind) {
         return Err(bad(format!("unknown model kind {kind:?}")));
     }
-    let params = doc.get("params").cloned().unwrap_or(Value::Null);
+    let mut params = doc.get("params").cloned().unwrap_or(Value::Null);
+    // Files written before the history had a spacing recorded it at every
+    // multiple of `history_every`: so they train on.
+    if let Value::Object(p) = &mut params {
+        p.entry("history_spacing")
+            .or_insert_with(|| Value::from("uniform"));
+    }
     let mut model = build_json(kind, &params).map_err(|e| bad(format!("params: {e}")))?;
     match doc.get("state") {
         None | Some(Value::Null) => {}
@@ -343,6 +349,23 @@ mod tests {
             .unwrap()
             .network()
             .is_none());
+    }
+
+    /// A file from before the history had a spacing recorded uniformly, and
+    /// a model loaded from it trains on so; a new file keeps its spacing.
+    #[test]
+    fn files_without_a_history_spacing_load_as_uniform() {
+        let text = to_json(&*trained()).unwrap();
+        assert!(text.contains("\"history_spacing\":\"log\""));
+        let old = text.replace("\"history_spacing\":\"log\",", "");
+        assert!(!old.contains("history_spacing"));
+        let uniform = |t: &str| {
+            let doc: Value =
+                serde_json::from_str(&to_json(&*from_json(t).unwrap()).unwrap()).unwrap();
+            doc["params"]["history_spacing"].as_str().map(str::to_owned)
+        };
+        assert_eq!(uniform(&old).as_deref(), Some("uniform"));
+        assert_eq!(uniform(&text).as_deref(), Some("log"));
     }
 
     #[test]

@@ -48,7 +48,7 @@ fn check_split(
         fingerprint(&*split),
         "{kind} {t1}+{t2}"
     );
-    // t1 is a multiple of history_every: the same records.
+    // t1 is a record of the schedule: the same records.
     assert_eq!(whole.history(), split.history(), "{kind} {t1}+{t2}");
 }
 
@@ -72,6 +72,7 @@ fn gwr() -> Box<dyn Model> {
             normalize: true,
             a_t: 0.95,
             history_every: 50,
+            history_spacing: "uniform".into(),
             history_samples: 100,
             seed: 4,
             ..Default::default()
@@ -86,6 +87,7 @@ fn stragen(sigma_f: Option<f64>, online: bool) -> Box<dyn Model> {
             sigma_f,
             online,
             history_every: 50,
+            history_spacing: "uniform".into(),
             history_samples: 100,
             seed: 5,
             ..Default::default()
@@ -98,8 +100,9 @@ fn stragen(sigma_f: Option<f64>, online: bool) -> Box<dyn Model> {
 fn gng_and_gwr_continue_bit_for_bit() {
     let data = two_link(0);
     // 150 < lam = 200: the first call ends before any insertion, and its
-    // error decay must still continue as one run.
-    for (t1, t2) in [(150, 2850), (1250, 1750)] {
+    // error decay must still continue as one run. GNG's history is
+    // log-spaced (150 and 1200 are records), GWR's uniform.
+    for (t1, t2) in [(150, 2850), (1200, 1800)] {
         check_split(gng(), gng(), &data, t1, t2);
         check_split(gwr(), gwr(), &data, t1, t2);
     }

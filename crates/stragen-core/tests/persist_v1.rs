@@ -154,11 +154,17 @@ fn version_1_files_load_and_match_todays_training() {
 
         // Written back as version 2: the same document, except that
         // version-1 writers stored `"prune": null` for GNG and GWR too and
-        // spelt GWR's a_T and h_T in lower case; GNG's `utility` is newer.
+        // spelt GWR's a_T and h_T in lower case; GNG's `utility` and the
+        // history's spacing are newer.
         let again = to_json(&*loaded).unwrap();
         assert_eq!(VERSION, 2);
         let mut expected: Value = serde_json::from_str(&text).unwrap();
         expected["version"] = Value::from(2);
+        // Their history was recorded at every multiple of history_every.
+        expected["params"]
+            .as_object_mut()
+            .unwrap()
+            .insert("history_spacing".into(), Value::from("uniform"));
         if loaded.kind() != "stragen" {
             let state = expected["state"].as_object_mut().unwrap();
             assert_eq!(state.remove("prune"), Some(Value::Null));

@@ -67,7 +67,10 @@ fn model(online: bool) -> Stragen {
         online,
         p: 0.05,
         sigma_f: Some(8.0),
+        // Uniform: every call below ends on a record, so split runs record
+        // what one call does.
         history_every: 500,
+        history_spacing: "uniform".into(),
         history_samples: 200,
         seed: 7,
         ..Default::default()

@@ -6,6 +6,7 @@ use super::{Data, Progress, State};
 use crate::geometry::{ColumnSpace, Metric};
 use crate::graph::Network;
 use crate::history_error::HistoryError;
+use crate::history_schedule::HistorySchedule;
 use crate::layout::Layout;
 use crate::metrics::{babbling_rows, History};
 use crate::normalize::MinMax;
@@ -64,7 +65,9 @@ pub(crate) fn check_common(
     max_nodes: Option<usize>,
     history_every: usize,
     history_samples: usize,
+    history_spacing: &str,
 ) -> Result<()> {
+    HistorySchedule::new(history_every, history_spacing)?;
     if let Some(m) = max_nodes {
         if m < 2 {
             return Err(StragenError::param("max_nodes", m, "at least 2"));
@@ -459,19 +462,19 @@ pub(crate) struct SignalRun<T> {
     order: RandomOrder,
     trainer: T,
     done: usize,
-    history_every: usize,
+    history: HistorySchedule,
 }
 
 impl<T: SignalStep> SignalRun<T> {
     /// A run over `data` from a trainer whose first nodes `rng` placed.
-    pub fn new(setup: Setup, data: &Data, rng: Rng, trainer: T, history_every: usize) -> Self {
+    pub fn new(setup: Setup, data: &Data, rng: Rng, trainer: T, history: HistorySchedule) -> Self {
         SignalRun {
             setup,
             rng,
             order: RandomOrder::new(data.n_rows()),
             trainer,
             done: 0,
-            history_every,
+            history,
         }
     }
 }
@@ -505,16 +508,15 @@ impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
             rng,
             order,
             trainer,
-            history_every,
+            history: schedule,
             ..
         } = self;
-        let every = *history_every;
         run_chunked(t, 0, t, progress, |i| {
             let row = order.next(rng);
             let done = start + i + 1;
             trainer.step(setup.row(row), done);
             check_finite_every(trainer.net(), done, done == end, T::NAME, T::UNSTABLE)?;
-            if every > 0 && (done % every == 0 || done == end) {
+            if schedule.records_at(done, end) {
                 let (net, history) = trainer.parts();
                 if let Some((err, won)) = setup.history_error(net) {
                     history.record(done, net, err, won);

@@ -32,6 +32,7 @@ use super::common::{
 };
 use super::{Data, Model, Progress, State};
 use crate::graph::Network;
+use crate::history_schedule::HistorySchedule;
 use crate::layout::Layout;
 use crate::metrics::History;
 use crate::sampling::rng;
@@ -78,11 +79,17 @@ crate::params! {
         /// Group the history's validation error is measured on. `None` (the
         /// default): `"effector"` when the data has that group, else the features.
         validation_group: Option<String> = None,
-        /// Iterations between history records; 0 disables the history. Default 500.
+        /// Iterations to the first history record, the unit of the others; 0
+        /// disables the history. Default 500.
         history_every: usize = 500,
         /// Motor-Babbling samples of the validation error in each history record.
         /// Default 1000.
         history_samples: usize = 1000,
+        /// When the history records: `"log"` (the default) at `history_every`
+        /// times 1, 2, 3, 4, 6, 8, 12, 16, ... (the powers of two and three
+        /// times them), `"uniform"` at every multiple of `history_every` (the
+        /// thesis's Figures 34-36); both at the end of every training call.
+        history_spacing: String = "log".into(),
         /// Seed of the random generator. Default 0.
         seed: u64 = 0,
     }
@@ -124,7 +131,12 @@ impl GngParams {
                 ));
             }
         }
-        check_common(self.max_nodes, self.history_every, self.history_samples)
+        check_common(
+            self.max_nodes,
+            self.history_every,
+            self.history_samples,
+            &self.history_spacing,
+        )
     }
 }
 
@@ -406,7 +418,7 @@ fn start_run(params: &GngParams, data: &Data, mode: DecayMode, brute: bool) -> R
         data,
         rng,
         trainer,
-        params.history_every,
+        HistorySchedule::new(params.history_every, &params.history_spacing)?,
     ))
 }
 
@@ -695,7 +707,11 @@ pub(crate) mod tests {
         assert_eq!(net.n_nodes(), 2 + 10_000 / 100);
         assert!((0..net.n_nodes()).all(|i| net.degree(i) > 0));
         let h = m.history();
-        assert_eq!(h.iteration.len(), 20);
+        // Log-spaced records from 500 (history_schedule.rs).
+        assert_eq!(
+            h.iteration,
+            [500, 1000, 1500, 2000, 3000, 4000, 6000, 8000, 10_000]
+        );
         assert_eq!(h.nodes.last(), Some(&102));
         assert!(h.validation_error.windows(2).any(|w| w[1] < w[0]));
     }

@@ -23,6 +23,7 @@ use super::common::{
 };
 use super::{Data, Model, Progress, State};
 use crate::graph::Network;
+use crate::history_schedule::HistorySchedule;
 use crate::layout::Layout;
 use crate::metrics::History;
 use crate::sampling::rng;
@@ -75,11 +76,17 @@ crate::params! {
         /// Group the history's validation error is measured on. `None` (the
         /// default): `"effector"` when the data has that group, else the features.
         validation_group: Option<String> = None,
-        /// Iterations between history records; 0 disables the history. Default 500.
+        /// Iterations to the first history record, the unit of the others; 0
+        /// disables the history. Default 500.
         history_every: usize = 500,
         /// Motor-Babbling samples of the validation error in each history record.
         /// Default 1000.
         history_samples: usize = 1000,
+        /// When the history records: `"log"` (the default) at `history_every`
+        /// times 1, 2, 3, 4, 6, 8, 12, 16, ... (the powers of two and three
+        /// times them), `"uniform"` at every multiple of `history_every` (the
+        /// thesis's Figures 34-36); both at the end of every training call.
+        history_spacing: String = "log".into(),
         /// Seed of the random generator. Default 0.
         seed: u64 = 0,
     }
@@ -122,7 +129,12 @@ impl GwrParams {
         positive("alpha_n", self.alpha_n)?;
         positive("tau_b", self.tau_b)?;
         positive("tau_n", self.tau_n)?;
-        check_common(self.max_nodes, self.history_every, self.history_samples)
+        check_common(
+            self.max_nodes,
+            self.history_every,
+            self.history_samples,
+            &self.history_spacing,
+        )
     }
 }
 
@@ -273,7 +285,7 @@ fn start_run(params: &GwrParams, data: &Data) -> Result<Run> {
         data,
         rng,
         trainer,
-        params.history_every,
+        HistorySchedule::new(params.history_every, &params.history_spacing)?,
     ))
 }
 
@@ -516,7 +528,7 @@ mod tests {
         // Area 3 pi covered at a spacing of about 0.22: some tens of nodes.
         assert!(net.n_nodes() > 50, "{} nodes", net.n_nodes());
         let h = m.history();
-        assert_eq!(h.iteration.len(), 40);
+        assert_eq!(h.iteration.len(), 11);
         assert!(h.validation_error.last() < h.validation_error.first());
         assert!(*h.validation_error.last().unwrap() < 0.2);
         assert_eq!(m.validation_group(), "effector");

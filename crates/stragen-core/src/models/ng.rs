@@ -31,6 +31,7 @@ pub use super::rank::{ranks_needed, select_nearest, CUTOFF};
 use super::rank::{GasStep, Ranking};
 use super::{Data, Model, Progress, State};
 use crate::graph::Network;
+use crate::history_schedule::HistorySchedule;
 use crate::metrics::History;
 use crate::sampling::{below, rng};
 use crate::{Result, StragenError};
@@ -73,11 +74,17 @@ crate::params! {
         /// Group the history's validation error is measured on. `None` (the
         /// default): `"effector"` when the data has that group, else the features.
         validation_group: Option<String> = None,
-        /// Iterations between history records; 0 disables the history. Default 500.
+        /// Iterations to the first history record, the unit of the others; 0
+        /// disables the history. Default 500.
         history_every: usize = 500,
         /// Motor-Babbling samples of the validation error in each history record.
         /// Default 1000.
         history_samples: usize = 1000,
+        /// When the history records: `"log"` (the default) at `history_every`
+        /// times 1, 2, 3, 4, 6, 8, 12, 16, ... (the powers of two and three
+        /// times them), `"uniform"` at every multiple of `history_every` (the
+        /// thesis's Figures 34-36); both at the end of every training call.
+        history_spacing: String = "log".into(),
         /// Seed of the random generator. Default 0.
         seed: u64 = 0,
     }
@@ -101,7 +108,12 @@ impl NeuralGasParams {
         if self.t_max == Some(0) {
             return Err(StragenError::param("t_max", 0, "at least 1, or None"));
         }
-        check_common(None, self.history_every, self.history_samples)
+        check_common(
+            None,
+            self.history_every,
+            self.history_samples,
+            &self.history_spacing,
+        )
     }
 }
 
@@ -222,7 +234,7 @@ fn start_run(params: &NeuralGasParams, data: &Data, t_max: usize, ranking: Ranki
         data,
         rng,
         trainer,
-        params.history_every,
+        HistorySchedule::new(params.history_every, &params.history_spacing)?,
     ))
 }
 

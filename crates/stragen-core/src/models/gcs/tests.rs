@@ -215,6 +215,8 @@ fn learns_a_square() {
     let m = fit(
         GcsParams {
             features: effector(),
+            // Records every 500 iterations: the growth check below.
+            history_spacing: "uniform".into(),
             ..Default::default()
         },
         &data,

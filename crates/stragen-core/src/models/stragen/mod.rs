@@ -11,6 +11,7 @@ use super::common::{
 use super::{Data, Model, Progress, State};
 use crate::graph::Network;
 use crate::history_error::HistoryError;
+use crate::history_schedule::HistorySchedule;
 use crate::layout::{select_cols, Layout};
 use crate::metrics::{babbling_rows, History};
 use crate::normalize::MinMax;
@@ -53,11 +54,17 @@ crate::params! {
         /// Cap on the number of nodes; once reached the winner adapts instead.
         /// `None`: no cap.
         max_nodes: Option<usize> = None,
-        /// Iterations between history records; 0 disables the history. Default 500.
+        /// Iterations to the first history record, the unit of the others; 0
+        /// disables the history. Default 500.
         history_every: usize = 500,
         /// Motor-Babbling samples of the validation error in each history record.
         /// Default 1000.
         history_samples: usize = 1000,
+        /// When the history records: `"log"` (the default) at `history_every`
+        /// times 1, 2, 3, 4, 6, 8, 12, 16, ... (the powers of two and three
+        /// times them), `"uniform"` at every multiple of `history_every` (the
+        /// thesis's Figures 34-36); both at the end of every training call.
+        history_spacing: String = "log".into(),
         /// omega in the on-line pruning threshold chi = mean + omega * std.
         /// Default 1.5 (thesis 6.3.1).
         omega: f64 = 1.5,
@@ -100,7 +107,12 @@ impl StragenParams {
                 "at least 1 (None: t_max draws)",
             ));
         }
-        check_common(self.max_nodes, self.history_every, self.history_samples)?;
+        check_common(
+            self.max_nodes,
+            self.history_every,
+            self.history_samples,
+            &self.history_spacing,
+        )?;
         if !(self.omega.is_finite() && self.omega >= 0.0) {
             return Err(StragenError::param(
                 "omega",
@@ -432,7 +444,8 @@ impl Run {
             trainer,
             ..
         } = self;
-        let every = trainer.params.history_every;
+        let p = &trainer.params;
+        let schedule = HistorySchedule::new(p.history_every, &p.history_spacing)?;
         run_chunked(t, 0, grand_total, progress, |i| {
             let row = mb.next(rng);
             let t = start + i;
@@ -445,7 +458,7 @@ impl Run {
                 "STRAGEN",
                 "check eps_b, alpha_f and sigma_f",
             )?;
-            if every > 0 && (done % every == 0 || done == end) {
+            if schedule.records_at(done, end) {
                 if let Some((err, won)) = setup.history_error(&trainer.net) {
                     trainer.history.record(done, &trainer.net, err, won);
                 }
@@ -707,7 +720,7 @@ mod tests {
             net.check_invariants().unwrap();
             assert!(net.n_nodes() > 20, "{} nodes", net.n_nodes());
             assert!((0..net.n_nodes()).all(|i| net.degree(i) > 0));
-            assert_eq!(m.history().iteration.len(), 16);
+            assert_eq!(m.history().iteration.len(), 8);
         }
     }
 
