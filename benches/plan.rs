@@ -1,6 +1,7 @@
 //! Planning over map-like graphs: energy diffusion, Dijkstra, A* and BFS per
 //! query, batch throughput against the thread count, and building the CSR
-//! graph. `cargo bench --bench plan`.
+//! graph (with the landmark table the first Dijkstra or A* query builds).
+//! `cargo bench --bench plan`.
 //!
 //! The maps are random geometric graphs: points uniform in the unit square
 //! (or cube), each joined to its 4 nearest, which gives an average degree of
@@ -233,6 +234,23 @@ fn build(c: &mut Criterion) {
                 )
             })
         });
+        // The first Dijkstra query of a graph also builds its landmark table.
+        let mut planner = Planner::with_capacity(n);
+        group.bench_with_input(
+            BenchmarkId::new("euclidean_and_first_query", n),
+            &n,
+            |b, _| {
+                b.iter(|| {
+                    let g = CsrGraph::euclidean(&edges, &pts, 2, &[0, 1]).unwrap();
+                    black_box(
+                        planner
+                            .plan(&g, Method::Dijkstra, 0, 0, &[])
+                            .unwrap()
+                            .length,
+                    )
+                })
+            },
+        );
     }
     group.finish();
 }

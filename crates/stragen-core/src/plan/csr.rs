@@ -1,6 +1,7 @@
 //! The map as a compressed adjacency (CSR) graph with one cost per edge,
 //! built once per trained network and shared by every planner.
 
+use super::landmarks::{LandmarkCache, Landmarks};
 use crate::geometry::{sq_dist, Metric};
 use crate::{Result, StragenError};
 
@@ -33,6 +34,9 @@ pub struct CsrGraph {
     coords: Option<(Vec<f64>, usize)>,
     /// The cost columns' metric when one is periodic; `None`: Euclidean.
     metric: Option<Metric>,
+    /// The landmarks' lower bounds, computed on the first search that uses
+    /// them.
+    landmarks: LandmarkCache,
 }
 
 impl CsrGraph {
@@ -127,6 +131,7 @@ impl CsrGraph {
             n_edges: edges.len(),
             coords: None,
             metric: None,
+            landmarks: LandmarkCache::default(),
         })
     }
 
@@ -178,6 +183,11 @@ impl CsrGraph {
         graph.coords = Some((coords, k));
         graph.metric = (!metric.is_euclidean()).then(|| metric.clone());
         Ok(graph)
+    }
+
+    /// The landmark table (computed on first use).
+    pub(super) fn landmarks(&self) -> &Landmarks {
+        self.landmarks.get(self)
     }
 
     /// Number of nodes.

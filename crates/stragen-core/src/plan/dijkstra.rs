@@ -5,7 +5,7 @@
 //! time it is popped and later entries for it are skipped. A settled node's
 //! label and predecessor are final, so predecessor chains never change.
 //! [`Method::Dijkstra`](super::Method::Dijkstra) searches from both ends at
-//! once; the one-sided search (`search_leg::<false>`) is its twin in the
+//! once; the one-sided search (`search_leg::<false, false>`) is its twin in the
 //! tests.
 
 use super::{astar_coords, CsrGraph, Planner, SearchNode, NONE};
@@ -17,9 +17,11 @@ use crate::{Result, StragenError};
 const HEURISTIC_SHRINK: f64 = 1.0 - 1e-9;
 
 impl Planner {
-    /// Least-cost leg from `from` to `to` into `leg` (Dijkstra, or A* when
-    /// `ASTAR`). Ids are valid and in one component.
-    pub(super) fn search_leg<const ASTAR: bool>(
+    /// Least-cost leg from `from` to `to` into `leg`: Dijkstra, or A*
+    /// guided by the straight-line distance on the cost columns when
+    /// `ASTAR`, and by the landmarks' bounds when `ALT` (the larger of the
+    /// two when both). Ids are valid and in one component.
+    pub(super) fn search_leg<const ASTAR: bool, const ALT: bool>(
         &mut self,
         graph: &CsrGraph,
         from: usize,
@@ -38,11 +40,12 @@ impl Planner {
         } else {
             &[][..]
         };
+        let landmarks = ALT.then(|| graph.landmarks());
         // The distance the costs are measured with (the shorter arc on a
         // periodic column): a consistent heuristic either way.
         let metric = graph.metric();
         let h = |v: usize| -> f64 {
-            if ASTAR {
+            let straight = if ASTAR {
                 let p = &xy[v * k..(v + 1) * k];
                 let sq = match metric {
                     None => sq_dist(p, goal_xy),
@@ -51,8 +54,13 @@ impl Planner {
                 sq.sqrt() * HEURISTIC_SHRINK
             } else {
                 0.0
+            };
+            match landmarks {
+                Some(l) => straight.max(l.bound(v, to)),
+                None => straight,
             }
         };
+        let guided = ASTAR || ALT;
         let targets = graph.targets();
         let costs = graph.costs();
         let Planner {
@@ -93,14 +101,14 @@ impl Planner {
                         stamp: seen,
                     };
                     let hj = h(ju);
-                    if ASTAR {
+                    if guided {
                         hval[ju] = hj;
                     }
                     heap.push(nd + hj, j);
                 } else if nd < sj.dist {
                     sj.dist = nd;
                     sj.prev = v as u32;
-                    let f = if ASTAR { nd + hval[ju] } else { nd };
+                    let f = if guided { nd + hval[ju] } else { nd };
                     heap.push(f, j);
                 }
             }
@@ -354,7 +362,7 @@ mod tests {
             let (s, t) = (rng.random_range(0..n), rng.random_range(0..n));
             let mut one = Vec::new();
             let mut two = Vec::new();
-            let a = p.search_leg::<false>(&g, s, t, &mut one);
+            let a = p.search_leg::<false, false>(&g, s, t, &mut one);
             let b = p.bidirectional_leg(&g, s, t, &mut two);
             assert_eq!(a.is_ok(), b.is_ok());
             if a.is_ok() {

@@ -33,6 +33,12 @@ mod csr;
 mod diffusion;
 mod dijkstra;
 mod heap;
+mod landmarks;
+
+/// Graphs of at most this many nodes are searched with the landmarks'
+/// bounds (`landmarks.rs`), whose table takes 64 bytes a node; larger ones
+/// by bidirectional Dijkstra and plain A*.
+const ALT_MAX_NODES: usize = 1 << 20;
 
 pub use criteria::{MapPlanner, Target};
 pub use csr::{euclidean_costs, hop_costs, metric_costs, CsrGraph, MAX_NODES};
@@ -322,8 +328,14 @@ impl Planner {
                     }
                     r.map(|_| ())
                 }
+                (None, Method::Dijkstra) if graph.n_nodes() <= ALT_MAX_NODES => {
+                    self.search_leg::<false, true>(graph, from, to, &mut leg)
+                }
                 (None, Method::Dijkstra) => self.bidirectional_leg(graph, from, to, &mut leg),
-                (None, Method::AStar) => self.search_leg::<true>(graph, from, to, &mut leg),
+                (None, Method::AStar) if graph.n_nodes() <= ALT_MAX_NODES => {
+                    self.search_leg::<true, true>(graph, from, to, &mut leg)
+                }
+                (None, Method::AStar) => self.search_leg::<true, false>(graph, from, to, &mut leg),
                 (None, _) => self.bfs_leg(graph, from, to, &mut leg),
             }
             .and_then(|()| leg_length(graph, &leg, from, to));
