@@ -14,7 +14,8 @@
 //! current; a node's error is brought up to date (one multiplication by a
 //! precomputed power of `beta`) when it wins and, for every node, every `lam`
 //! signals, when the node of largest error is sought. No step costs O(N)
-//! except the insertion step, which scans the nodes anyway. The naive twin
+//! except the insertion step, which scans the nodes anyway, and none at all
+//! once `max_nodes` stops the insertions. The naive twin
 //! ([`GngModel::fit_naive_decay`]) multiplies every error every step; the two
 //! round differently (one product `E * beta^k` against `k` products), by a few
 //! ulps a step, so their errors agree to a relative 1e-12 or so. Only the
@@ -590,13 +591,16 @@ impl Trainer {
     /// the largest error); ties go to the lower id.
     fn insert(&mut self, t: usize) {
         let net = &mut self.net;
-        self.decay.sync_all(net);
         if self.params.max_nodes.is_some_and(|m| net.n_nodes() >= m) {
             if self.history.capped_at.is_none() {
                 self.history.capped_at = Some(t as u64);
             }
+            // No node of largest error is sought, so the errors are left
+            // lazy (each brought up to date when its node wins): no O(N)
+            // work a lambda signals once the map is capped.
             return;
         }
+        self.decay.sync_all(net);
         let mut q = 0;
         for i in 1..net.n_nodes() {
             if net.error[i] > net.error[q] {
@@ -745,12 +749,20 @@ pub(crate) mod tests {
     #[test]
     fn lazy_decay_matches_the_naive_twin() {
         let data = annulus(1500, 3);
-        for (features, beta) in [(effector(), 0.995), (Vec::new(), 0.9), (effector(), 1.0)] {
+        // The last case is capped at 2900 of 20000 signals: its errors then
+        // stay lazy over gaps far longer than lam.
+        for (features, beta, max_nodes) in [
+            (effector(), 0.995, None),
+            (Vec::new(), 0.9, None),
+            (effector(), 1.0, None),
+            (effector(), 0.995, Some(60)),
+        ] {
             let params = GngParams {
                 features,
                 beta,
                 lam: 50,
                 max_age: 20,
+                max_nodes,
                 ..Default::default()
             };
             let lazy = fit(params.clone(), &data, 20_000);
