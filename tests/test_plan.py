@@ -1,6 +1,7 @@
 """Planning over trained maps: diffusion, Dijkstra, A*, via-points, batches,
 pattern completion, trajectories, obstacles and errors."""
 
+import dataclasses
 import threading
 
 import networkx as nx
@@ -275,3 +276,19 @@ def test_paths_carry_the_groups_and_periods_of_the_last_training():
     again = net.plan(0, 1, method="dijkstra")
     assert again.groups == net.groups == groups
     assert len(again.periods) == other.shape[1] and again.states.shape[1] == other.shape[1]
+
+
+def test_node_targets_of_every_integer_kind_and_the_whole_path(two_link_net):
+    """Python and numpy integers name nodes (a bool does not), and a path
+    made by the core carries every field of ``Path``, as its constructor
+    would set them."""
+    ds, net = two_link_net
+    p = net.plan(0, 5, method="dijkstra")
+    for start in (np.int64(0), np.uint8(0), np.array(0)):
+        assert np.array_equal(net.plan(start, np.int32(5), method="dijkstra").nodes, p.nodes)
+    with pytest.raises((TypeError, ValueError)):
+        net.plan(True, 5)
+    fields = {f.name for f in dataclasses.fields(stragen.plan.Path)}
+    assert set(vars(p)) == fields
+    rebuilt = stragen.plan.Path(**{name: getattr(p, name) for name in fields})
+    assert rebuilt == p and rebuilt.nodes.dtype == np.int64 and isinstance(p.length, float)

@@ -18,6 +18,7 @@ from stragen import _core, checks
 from stragen.datasets.training import as_training_data
 from stragen.exceptions import FileFormatError, InvalidParameterError
 from stragen.files import write_atomic
+from stragen.plan import make_path
 
 if TYPE_CHECKING:
     from stragen.plan import Path
@@ -282,8 +283,6 @@ class _Network:
             When start and goal (or two consecutive stops) lie in different
             components of the map.
         """
-        from stragen.plan import make_path
-
         raw = self._model.plan(start, goal, list(via), method, criterion)
         return make_path(raw, *self._layout_for_paths())
 

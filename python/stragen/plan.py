@@ -283,9 +283,12 @@ def make_path(raw: dict[str, Any], groups: dict[str, list[int]], periods: list[f
     and criterion the core used), with the map's ``groups`` and column
     ``periods`` (what ``net._layout_for_paths()`` keeps since its last
     training: looking them up per path was a third of the cost)."""
-    nodes = np.asarray(raw["nodes"], dtype=np.int64)
-    return Path(
-        nodes=nodes,
+    # The fields set directly: the frozen dataclass's __init__ sets each
+    # through object.__setattr__, which cost 1 us of a 8 us plan (Path has
+    # no __post_init__ to skip).
+    path = object.__new__(Path)
+    path.__dict__.update(
+        nodes=np.asarray(raw["nodes"], dtype=np.int64),
         states=raw["states"],
         length=float(raw["length"]),
         method=raw["method"],
@@ -294,6 +297,7 @@ def make_path(raw: dict[str, Any], groups: dict[str, list[int]], periods: list[f
         groups=groups,
         periods=periods,
     )
+    return path
 
 
 def plan_many(

@@ -3,6 +3,7 @@
 use crate::arrays::numpy_kind;
 use crate::errors::to_py;
 use numpy::IntoPyArray;
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use stragen_core::models::Model;
@@ -13,9 +14,13 @@ use stragen_core::StragenError;
 /// integer), a `{group: values}` dict, or a full state (a sequence of floats).
 pub fn target(obj: &Bound<'_, PyAny>) -> PyResult<Target> {
     use pyo3::types::{PyBool, PyInt};
-    let numpy_int =
-        matches!(numpy_kind(obj), Some('i' | 'u')) && obj.getattr("ndim")?.extract::<usize>()? == 0;
-    if (obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>()) || numpy_int {
+    // A Python int first: asking it for a dtype raises (and builds) an
+    // AttributeError, which cost a third of a short plan.
+    let python_int = obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>();
+    let numpy_int = !python_int
+        && matches!(numpy_kind(obj), Some('i' | 'u'))
+        && obj.getattr("ndim")?.extract::<usize>()? == 0;
+    if python_int || numpy_int {
         let index = obj.call_method0("__index__")?;
         return index
             .extract::<i128>()
@@ -85,10 +90,10 @@ pub fn path_dict<'py>(
     criterion: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    out.set_item("method", method.name())?;
-    out.set_item("criterion", criterion)?;
+    out.set_item(intern!(py, "method"), method.name())?;
+    out.set_item(intern!(py, "criterion"), criterion)?;
     let nodes: Vec<i64> = path.nodes.iter().map(|&n| n as i64).collect();
-    out.set_item("nodes", nodes.into_pyarray(py))?;
+    out.set_item(intern!(py, "nodes"), nodes.into_pyarray(py))?;
     // The path's states in raw units, node by node (as `Model::nodes_raw`
     // computes them, without converting the whole map).
     let (states, dim) = match (model.network(), model.scale()) {
@@ -106,18 +111,24 @@ pub fn path_dict<'py>(
         }
         _ => (Vec::new(), 0),
     };
-    out.set_item("states", crate::arrays::matrix(py, states, dim))?;
-    out.set_item("length", path.length)?;
+    out.set_item(
+        intern!(py, "states"),
+        crate::arrays::matrix(py, states, dim),
+    )?;
+    out.set_item(intern!(py, "length"), path.length)?;
     match path.diffusion {
         Some(t) => {
-            out.set_item("energies", t.energies.into_pyarray(py))?;
-            out.set_item("log10_energies", t.log10_energies.into_pyarray(py))?;
-            out.set_item("sweeps", t.sweeps)?;
+            out.set_item(intern!(py, "energies"), t.energies.into_pyarray(py))?;
+            out.set_item(
+                intern!(py, "log10_energies"),
+                t.log10_energies.into_pyarray(py),
+            )?;
+            out.set_item(intern!(py, "sweeps"), t.sweeps)?;
         }
         None => {
-            out.set_item("energies", py.None())?;
-            out.set_item("log10_energies", py.None())?;
-            out.set_item("sweeps", py.None())?;
+            out.set_item(intern!(py, "energies"), py.None())?;
+            out.set_item(intern!(py, "log10_energies"), py.None())?;
+            out.set_item(intern!(py, "sweeps"), py.None())?;
         }
     }
     Ok(out)

@@ -40,6 +40,10 @@ pub struct MapPlanner {
     scale: crate::normalize::MinMax,
     graphs: Mutex<HashMap<String, Arc<CsrGraph>>>,
     indexes: Mutex<HashMap<Vec<usize>, Arc<Index>>>,
+    /// Planners kept for single queries: sizing a fresh one (zeroing its
+    /// scratch arrays) cost about as much as a search on a thesis-size map.
+    /// A planner's scratch never changes a result.
+    spare: Mutex<Vec<Planner>>,
 }
 
 impl MapPlanner {
@@ -72,6 +76,7 @@ impl MapPlanner {
             scale,
             graphs: Mutex::new(HashMap::new()),
             indexes: Mutex::new(HashMap::new()),
+            spare: Mutex::new(Vec::new()),
         })
     }
 
@@ -218,8 +223,12 @@ impl MapPlanner {
             .iter()
             .map(|t| self.resolve(t))
             .collect::<Result<Vec<_>>>()?;
-        Planner::with_capacity(self.n_nodes())
-            .plan_with_progress(&graph, method, s, g, &v, progress)
+        let spare = || self.spare.lock().unwrap_or_else(|p| p.into_inner());
+        let taken = spare().pop();
+        let mut planner = taken.unwrap_or_else(|| Planner::with_capacity(self.n_nodes()));
+        let path = planner.plan_with_progress(&graph, method, s, g, &v, progress);
+        spare().push(planner);
+        path
     }
 
     /// Plans every `(start, goal)` pair in parallel; results in input order,
@@ -303,6 +312,7 @@ mod tests {
             scale,
             graphs: Mutex::new(HashMap::new()),
             indexes: Mutex::new(HashMap::new()),
+            spare: Mutex::new(Vec::new()),
         }
     }
 
