@@ -102,7 +102,25 @@ pub fn babbling_rows(
     q: usize,
     seed: u64,
 ) -> Vec<usize> {
-    let mut mb = MotorBabbling::new(select_cols(data, dim, cols), cols.len(), q);
+    babbling_rows_of(
+        select_cols(data, dim, cols),
+        cols.len(),
+        iterations,
+        q,
+        seed,
+    )
+}
+
+/// [`babbling_rows`] over rows already reduced to the babbling's `k`
+/// columns (`eta`, row-major), which it takes: no second copy of them.
+pub fn babbling_rows_of(
+    eta: Vec<f64>,
+    k: usize,
+    iterations: usize,
+    q: usize,
+    seed: u64,
+) -> Vec<usize> {
+    let mut mb = MotorBabbling::new(eta, k, q);
     let mut r = rng(seed);
     (0..iterations).map(|_| mb.next(&mut r)).collect()
 }

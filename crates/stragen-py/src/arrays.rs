@@ -1,6 +1,6 @@
 //! numpy <-> Rust buffer conversion.
 
-use numpy::ndarray::Array2;
+use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 
@@ -8,11 +8,16 @@ use pyo3::prelude::*;
 pub fn rows(array: &PyReadonlyArray2<'_, f64>) -> (Vec<f64>, usize, usize) {
     let view = array.as_array();
     let (n, d) = view.dim();
-    let data = match view.as_slice() {
+    (copy_rows(view), n, d)
+}
+
+/// Copies a 2-D float64 view into a row-major buffer (no Python involved:
+/// callable with the GIL released).
+pub fn copy_rows(view: ArrayView2<'_, f64>) -> Vec<f64> {
+    match view.as_slice() {
         Some(s) => s.to_vec(),
         None => view.iter().copied().collect(),
-    };
-    (data, n, d)
+    }
 }
 
 /// A fresh `(n, d)` float64 array moved from a row-major buffer.

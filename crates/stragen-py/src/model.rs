@@ -1,6 +1,6 @@
 //! The native model class: one Python type over the core's `Model` trait.
 
-use crate::arrays::{matrix, pairs, rows};
+use crate::arrays::{copy_rows, matrix, pairs};
 use crate::call::long_call;
 use crate::errors::{busy, to_py};
 use crate::plan::{path_dict, target};
@@ -44,7 +44,19 @@ pub fn data(
     units: Option<Vec<String>>,
     periods: Option<Vec<Option<f64>>>,
 ) -> PyResult<Data> {
-    let (raw, _n, d) = rows(&points);
+    let layout = layout(&points, groups, units, periods)?;
+    Data::new(copy_rows(points.as_array()), layout).map_err(to_py)
+}
+
+/// The layout of an array's columns: `[(group, columns)]` and, when known,
+/// each column's unit and period (`None`: linear).
+pub fn layout(
+    points: &PyReadonlyArray2<'_, f64>,
+    groups: Vec<(String, Vec<i64>)>,
+    units: Option<Vec<String>>,
+    periods: Option<Vec<Option<f64>>>,
+) -> PyResult<Layout> {
+    let d = points.as_array().ncols();
     let groups = groups
         .into_iter()
         .map(|(name, cols)| {
@@ -85,7 +97,7 @@ pub fn data(
             .map_err(to_py)?;
         layout = layout.with_columns(columns).map_err(to_py)?;
     }
-    Data::new(raw, layout).map_err(to_py)
+    Ok(layout)
 }
 
 /// A trained or untrained network of any kind (STRAGEN, GNG, GWR).
@@ -256,8 +268,11 @@ impl PyModel {
         periods: Option<Vec<Option<f64>>>,
     ) -> PyResult<()> {
         let t_max = count("t_max", t_max)?;
-        let data = data(points, groups, units, periods)?;
+        let layout = layout(&points, groups, units, periods)?;
+        let view = points.as_array();
+        // The copy and its checks run with the GIL released, as training.
         self.train(py, progress, move |model, report| {
+            let data = Data::new(copy_rows(view), layout)?;
             model.fit(&data, t_max, report)
         })
     }
@@ -277,8 +292,10 @@ impl PyModel {
         periods: Option<Vec<Option<f64>>>,
     ) -> PyResult<()> {
         let t = count("t", t)?;
-        let data = data(points, groups, units, periods)?;
+        let layout = layout(&points, groups, units, periods)?;
+        let view = points.as_array();
         self.train(py, progress, move |model, report| {
+            let data = Data::new(copy_rows(view), layout)?;
             model.partial_fit(&data, t, report)
         })
     }

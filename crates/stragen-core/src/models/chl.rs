@@ -167,7 +167,7 @@ type Run = SignalRun<Trainer>;
 
 /// Thesis 3.2.2.1 step 1: the centres at distinct random data rows, no edge.
 fn start_run(params: &ChlParams, data: &Data, brute: bool) -> Result<Run> {
-    let setup = Setup::new(
+    let mut setup = Setup::new(
         data,
         &params.features,
         params.validation_group.as_deref(),

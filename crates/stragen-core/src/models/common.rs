@@ -6,6 +6,7 @@ use super::{Data, Progress, State};
 use crate::geometry::{ColumnSpace, Metric};
 use crate::graph::Network;
 use crate::history_error::HistoryError;
+use crate::layout::select_cols;
 use crate::layout::Layout;
 use crate::metrics::{babbling_rows, History};
 use crate::normalize::MinMax;
@@ -13,6 +14,7 @@ use crate::progress::{check_finite_every, run_chunked};
 use crate::sampling::{below, RandomOrder, Rng};
 use crate::{Result, StragenError};
 use serde_json::{Map, Value};
+use std::sync::Arc;
 
 /// Motor-Babbling candidates used to draw validation samples for GNG and GWR
 /// (thesis 7.1: Q = 100).
@@ -126,6 +128,30 @@ pub(crate) fn validation_label(
     }
 }
 
+/// Up to this many bytes of data, a run that normalises keeps its rows in
+/// learning units as well (one division less a signal); beyond, it keeps
+/// only the raw rows and normalises each row as it is drawn, with the same
+/// expression ([`MinMax::forward_value`]), so with the same bits: a large
+/// data set is held once, not twice.
+const NORMALISED_COPY_MAX_BYTES: usize = 64 << 20;
+
+#[cfg(test)]
+thread_local! {
+    /// Tests: normalise on the fly whatever the size (the twin of the copy).
+    pub(crate) static NORMALISE_ON_THE_FLY: std::cell::Cell<bool> =
+        const { std::cell::Cell::new(false) };
+}
+
+/// Whether a normalising run keeps a copy of `bytes` of data in learning
+/// units ([`NORMALISED_COPY_MAX_BYTES`]).
+fn keeps_normalised_copy(bytes: usize) -> bool {
+    #[cfg(test)]
+    if NORMALISE_ON_THE_FLY.get() {
+        return false;
+    }
+    bytes <= NORMALISED_COPY_MAX_BYTES
+}
+
 /// Where a GNG or GWR learns: data in learning units, columns, the scale back
 /// to raw units and the history's validation rows.
 #[derive(Debug, Clone)]
@@ -140,15 +166,25 @@ pub(crate) struct Setup {
     pub scale: MinMax,
     /// Whether the learning units are normalised.
     pub normalize: bool,
-    /// The data in learning units, row-major (kept for `partial_fit`).
-    pub learn: Vec<f64>,
+    /// The data in raw units, row-major (kept for `partial_fit`), shared
+    /// with the first [`Data`] and with clones of the run until streamed
+    /// states extend it.
+    raw: Arc<Vec<f64>>,
+    /// The data in learning units when normalising small data
+    /// ([`NORMALISED_COPY_MAX_BYTES`]); `None`: rows are read from `raw`
+    /// (normalised on the fly when normalising).
+    normalised: Option<Arc<Vec<f64>>>,
+    /// Scratch: the row last normalised on the fly.
+    row: Vec<f64>,
     /// The history's validation stream and its nearest-node caches; `None`
     /// when the history is off.
     pub history: Option<HistoryError>,
-    /// The first data in raw units, which the history's validation rows
-    /// index (kept so that streamed states do not move them); empty when
-    /// the history is off.
-    pub history_raw: Vec<f64>,
+    /// The distinct data rows the history's validation samples are (of the
+    /// first data, so that streamed states do not move them), raw units,
+    /// row-major: what the history reads instead of the whole data.
+    history_raw: Vec<f64>,
+    /// The same rows in learning units; empty when they are the raw units.
+    history_learn: Vec<f64>,
     /// How nodes move on each column, in learning units
     /// ([`learning_space`]).
     pub space: ColumnSpace,
@@ -172,58 +208,143 @@ impl Setup {
         history_samples: usize,
         seed: u64,
     ) -> Result<Setup> {
-        let layout = data.layout().clone();
-        let dim = layout.dim();
-        let features_cols = feature_cols(&layout, features)?;
-        let val_cols = validation_cols(&layout, validation_group, features)?;
-        let (scale, learn) = if normalize {
-            let scale = MinMax::fit(data.raw(), dim);
-            let learn = scale.forward(data.raw());
-            (scale, learn)
-        } else {
-            (MinMax::identity(dim), data.raw().to_vec())
-        };
-        let space = learning_space(&layout, &scale, &learn);
-        let search_metric = space.metric(&features_cols);
-        let history = (history_every > 0).then(|| {
+        let layout = data.layout();
+        let features_cols = feature_cols(layout, features)?;
+        let val_cols = validation_cols(layout, validation_group, features)?;
+        let mut setup = Setup::prepare(data, features_cols, normalize);
+        if history_every > 0 {
             let rows = babbling_rows(
                 data.raw(),
-                dim,
+                setup.dim,
                 &val_cols,
                 history_samples,
                 VALIDATION_Q,
                 seed ^ HISTORY_STREAM,
             );
-            let scale = normalize.then_some(&scale);
-            HistoryError::new(
-                data.raw(),
-                &learn,
-                dim,
-                &val_cols,
-                &features_cols,
-                rows,
-                scale,
-                Some(&search_metric),
-            )
-        });
-        let history_raw = if history.is_some() {
-            data.raw().to_vec()
+            let search_metric = setup.space.metric(&setup.features);
+            setup.attach_history(&val_cols, rows, Some(&search_metric));
+        }
+        Ok(setup)
+    }
+
+    /// The learning data of `data` (normalised by its column ranges when
+    /// `normalize`), searched on columns `features`; no history yet
+    /// ([`Setup::attach_history`]).
+    pub fn prepare(data: &Data, features: Vec<usize>, normalize: bool) -> Setup {
+        let layout = data.layout().clone();
+        let dim = layout.dim();
+        let raw = data.shared_raw();
+        let scale = if normalize {
+            MinMax::fit(&raw, dim)
+        } else {
+            MinMax::identity(dim)
+        };
+        let normalised = (normalize && keeps_normalised_copy(std::mem::size_of_val(&raw[..])))
+            .then(|| Arc::new(scale.forward(&raw)));
+        let id = data.fingerprint();
+        let mut setup = Setup {
+            layout,
+            dim,
+            features,
+            scale,
+            normalize,
+            raw,
+            normalised,
+            row: vec![0.0; dim],
+            history: None,
+            history_raw: Vec::new(),
+            history_learn: Vec::new(),
+            space: ColumnSpace::linear(dim),
+            seen: vec![id],
+            data_id: id,
+        };
+        setup.space = learning_space(&setup.layout, &setup.scale, || setup.learn_lo());
+        setup
+    }
+
+    /// Turns the history on: validation samples `rows` of the data (row
+    /// numbers, the first data's), measured on columns `val_cols`, for a
+    /// network searching its features under `metric` (see
+    /// [`HistoryError::new`]). Only the distinct rows are kept.
+    pub fn attach_history(
+        &mut self,
+        val_cols: &[usize],
+        rows: Vec<usize>,
+        metric: Option<&Metric>,
+    ) {
+        let dim = self.dim;
+        let mut distinct = rows.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        // Each sample's place among the distinct rows (always found).
+        let local: Vec<usize> = rows
+            .iter()
+            .map(|r| distinct.binary_search(r).unwrap_or_else(|i| i))
+            .collect();
+        self.history_raw = distinct
+            .iter()
+            .flat_map(|&r| self.raw[r * dim..(r + 1) * dim].iter().copied())
+            .collect();
+        self.history_learn = if self.normalize {
+            self.history_raw
+                .chunks_exact(dim)
+                .flat_map(|row| (0..dim).map(move |c| (c, row[c])))
+                .map(|(c, x)| self.scale.forward_value(c, x))
+                .collect()
         } else {
             Vec::new()
         };
-        Ok(Setup {
-            layout,
-            dim,
-            features: features_cols,
-            scale,
-            normalize,
+        let learn = if self.normalize {
+            &self.history_learn
+        } else {
+            &self.history_raw
+        };
+        let scale = self.normalize.then_some(&self.scale);
+        self.history = Some(HistoryError::new(
+            &self.history_raw,
             learn,
-            history,
-            history_raw,
-            space,
-            seen: vec![data.fingerprint()],
-            data_id: data.fingerprint(),
-        })
+            dim,
+            val_cols,
+            &self.features,
+            local,
+            scale,
+            metric,
+        ));
+    }
+
+    /// The smallest value of each column in learning units (as
+    /// [`crate::geometry::bounding_box`] gives it).
+    fn learn_lo(&self) -> Vec<f64> {
+        match (&self.normalised, self.normalize) {
+            (Some(n), _) => crate::geometry::bounding_box(n, self.dim).0,
+            (None, false) => crate::geometry::bounding_box(&self.raw, self.dim).0,
+            (None, true) => {
+                let mut lo = vec![f64::INFINITY; self.dim];
+                for p in self.raw.chunks_exact(self.dim) {
+                    for (a, l) in lo.iter_mut().enumerate() {
+                        *l = l.min(self.scale.forward_value(a, p[a]));
+                    }
+                }
+                lo
+            }
+        }
+    }
+
+    /// Columns `cols` of rows `rows` in learning units, row-major.
+    pub fn learn_cols(&self, rows: std::ops::Range<usize>, cols: &[usize]) -> Vec<f64> {
+        let d = self.dim;
+        let span = rows.start * d..rows.end * d;
+        match (&self.normalised, self.normalize) {
+            (Some(n), _) => select_cols(&n[span], d, cols),
+            (None, false) => select_cols(&self.raw[span], d, cols),
+            (None, true) => {
+                let mut out = Vec::with_capacity(rows.len() * cols.len());
+                for row in self.raw[span].chunks_exact(d) {
+                    out.extend(cols.iter().map(|&c| self.scale.forward_value(c, row[c])));
+                }
+                out
+            }
+        }
     }
 
     /// An empty network of the run's columns, searched on the features
@@ -254,10 +375,11 @@ impl Setup {
                 data.layout().groups().iter().map(|g| g.name.as_str()).collect::<Vec<_>>(),
             )));
         }
-        if self.normalize {
-            self.learn.extend(self.scale.forward(data.raw()));
-        } else {
-            self.learn.extend_from_slice(data.raw());
+        // A copy only when another run (the model's own, see `resume`)
+        // still shares the rows.
+        Arc::make_mut(&mut self.raw).extend_from_slice(data.raw());
+        if let Some(n) = &mut self.normalised {
+            Arc::make_mut(n).extend(self.scale.forward(data.raw()));
         }
         Ok(())
     }
@@ -287,13 +409,24 @@ impl Setup {
     /// Rows of the learning data.
     #[inline]
     pub fn n_rows(&self) -> usize {
-        self.learn.len() / self.dim
+        self.raw.len() / self.dim
     }
 
-    /// Row `row` of the learning data.
+    /// Row `row` of the learning data (normalised into scratch space when
+    /// no normalised copy is kept).
     #[inline]
-    pub fn row(&self, row: usize) -> &[f64] {
-        &self.learn[row * self.dim..(row + 1) * self.dim]
+    pub fn row(&mut self, row: usize) -> &[f64] {
+        let span = row * self.dim..(row + 1) * self.dim;
+        match (&self.normalised, self.normalize) {
+            (Some(n), _) => &n[span],
+            (None, false) => &self.raw[span],
+            (None, true) => {
+                for (c, (slot, &x)) in self.row.iter_mut().zip(&self.raw[span]).enumerate() {
+                    *slot = self.scale.forward_value(c, x);
+                }
+                &self.row
+            }
+        }
     }
 
     /// Two random distinct data rows (thesis 4.1 and 5.1 step 1).
@@ -316,7 +449,12 @@ impl Setup {
     pub fn history_error(&mut self, net: &Network) -> Option<(f64, f64)> {
         let scale = self.normalize.then_some(&self.scale);
         let history = self.history.as_mut()?;
-        Some(history.record(net, &self.history_raw, &self.learn, scale))
+        let learn = if self.normalize {
+            &self.history_learn
+        } else {
+            &self.history_raw
+        };
+        Some(history.record(net, &self.history_raw, learn, scale))
     }
 }
 
@@ -599,21 +737,25 @@ pub(crate) fn learning_metric(layout: &Layout, scale: &MinMax, cols: &[usize]) -
     scale.metric(layout, cols)
 }
 
-/// The space a learner moves its nodes in, in learning units (`learn`: the
-/// training data in those units, row-major): every column's topology as in
+/// The space a learner moves its nodes in, in learning units (`learn_lo`:
+/// the smallest value of each column of the training data in those units): every column's topology as in
 /// [`learning_metric`], and on a periodic column the range its node values
 /// are wrapped into, `[lo, lo + period)` with `lo` the column's smallest
 /// training value, so that nodes stay in the range the data are in (a
 /// joint sampled over `[-pi, pi)` keeps its nodes there, one sampled over
 /// `[0, 2 pi)` keeps them there).
-pub(crate) fn learning_space(layout: &Layout, scale: &MinMax, learn: &[f64]) -> ColumnSpace {
+pub(crate) fn learning_space(
+    layout: &Layout,
+    scale: &MinMax,
+    learn_lo: impl FnOnce() -> Vec<f64>,
+) -> ColumnSpace {
     let dim = layout.dim();
     let all: Vec<usize> = (0..dim).collect();
     let metric = learning_metric(layout, scale, &all);
     if metric.is_euclidean() {
         return ColumnSpace::linear(dim);
     }
-    let (lo, _) = crate::geometry::bounding_box(learn, dim);
+    let lo = learn_lo();
     // The data are finite (checked by `Data::new`), so are their minima.
     ColumnSpace::new(metric.topologies().to_vec(), lo).unwrap_or_else(|_| ColumnSpace::linear(dim))
 }

@@ -1,9 +1,12 @@
 //! Training data: raw rows and the layout of their columns, validated once.
+//! The rows are shared (an [`Arc`]): a model that learns in raw units keeps
+//! them without a copy.
 
 use crate::error::check_finite;
 use crate::geometry::bounding_box;
 use crate::layout::Layout;
 use crate::{Result, StragenError};
+use std::sync::Arc;
 
 /// Largest magnitude of a data value: squared distances between such values
 /// stay finite.
@@ -12,7 +15,7 @@ pub const MAX_ABS_VALUE: f64 = 1e150;
 /// Training data: raw rows and the layout of their columns, validated once.
 #[derive(Debug, Clone)]
 pub struct Data {
-    raw: Vec<f64>,
+    raw: Arc<Vec<f64>>,
     n: usize,
     layout: Layout,
 }
@@ -45,12 +48,21 @@ impl Data {
                 "values within ±1e150 (squared distances beyond overflow)",
             ));
         }
-        Ok(Data { raw, n, layout })
+        Ok(Data {
+            raw: Arc::new(raw),
+            n,
+            layout,
+        })
     }
 
     /// Raw rows, row-major.
     pub fn raw(&self) -> &[f64] {
         &self.raw
+    }
+
+    /// The raw rows, shared: what a model keeps instead of a copy.
+    pub fn shared_raw(&self) -> Arc<Vec<f64>> {
+        Arc::clone(&self.raw)
     }
 
     /// Number of rows.

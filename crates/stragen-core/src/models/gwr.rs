@@ -252,7 +252,7 @@ type Run = SignalRun<Trainer>;
 /// Thesis 5.1 step 1: two nodes at two random distinct samples, firing h0,
 /// no edge.
 fn start_run(params: &GwrParams, data: &Data) -> Result<Run> {
-    let setup = Setup::new(
+    let mut setup = Setup::new(
         data,
         &params.features,
         params.validation_group.as_deref(),

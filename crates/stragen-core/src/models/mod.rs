@@ -28,6 +28,9 @@ pub mod state;
 pub mod stragen;
 pub mod trn;
 
+#[cfg(test)]
+mod memory_tests;
+
 pub use crate::progress::{Progress, CHUNK};
 pub use data::{Data, MAX_ABS_VALUE};
 pub use registry::{build, build_json, schema_json, KINDS};

@@ -195,7 +195,7 @@ type Run = SignalRun<Trainer>;
 /// Thesis 3.2.1.1 step 1: every unit at a random data row, the schedule at
 /// its start.
 fn start_run(params: &NeuralGasParams, data: &Data, t_max: usize, ranking: Ranking) -> Result<Run> {
-    let setup = Setup::new(
+    let mut setup = Setup::new(
         data,
         &params.features,
         params.validation_group.as_deref(),

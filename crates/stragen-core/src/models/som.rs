@@ -227,7 +227,7 @@ type Run = SignalRun<Trainer>;
 /// Thesis 3.1.1 steps 1-2: every unit at a random data row (drawn with
 /// replacement), the grid's edges, the schedule at its start.
 fn start_run(params: &SomParams, data: &Data, t_max: usize, visit: Visit) -> Result<Run> {
-    let setup = Setup::new(
+    let mut setup = Setup::new(
         data,
         &params.features,
         params.validation_group.as_deref(),

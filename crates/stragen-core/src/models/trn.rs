@@ -204,7 +204,7 @@ type Run = SignalRun<Trainer>;
 /// Every unit at a random data row (as Neural Gas), no edge, the schedules
 /// at their start.
 fn start_run(params: &TrnParams, data: &Data, t_max: usize, ranking: Ranking) -> Result<Run> {
-    let setup = Setup::new(
+    let mut setup = Setup::new(
         data,
         &params.features,
         params.validation_group.as_deref(),

@@ -259,7 +259,7 @@ type Run = SignalRun<Trainer>;
 
 /// One k-simplex over `k + 1` distinct random data rows.
 fn start_run(params: &GcsParams, data: &Data, brute: bool) -> Result<Run> {
-    let setup = Setup::new(
+    let mut setup = Setup::new(
         data,
         &params.features,
         params.validation_group.as_deref(),

@@ -5,15 +5,12 @@
 pub mod prune;
 
 use super::common::{
-    add_iterations, cannot_continue, check_common, learning_space, resume, Resumable, Setup,
-    HISTORY_STREAM,
+    add_iterations, cannot_continue, check_common, resume, Resumable, Setup, HISTORY_STREAM,
 };
 use super::{Data, Model, Progress, State};
 use crate::graph::Network;
-use crate::history_error::HistoryError;
-use crate::layout::{select_cols, Layout};
-use crate::metrics::{babbling_rows, History};
-use crate::normalize::MinMax;
+use crate::layout::Layout;
+use crate::metrics::{babbling_rows_of, History};
 use crate::progress::{check_finite_every, run_chunked};
 use crate::sampling::{rng, MotorBabbling, Rng};
 use crate::{Result, StragenError};
@@ -325,8 +322,7 @@ struct Run {
 impl Run {
     /// Normalisation, Motor Babbling and the two first nodes (thesis 6.1.3).
     fn start(params: &StragenParams, data: &Data, t_max: usize, brute_force: bool) -> Result<Run> {
-        let layout = data.layout().clone();
-        let dim = layout.dim();
+        let layout = data.layout();
         let eta = layout.cols(&params.neighborhood)?;
         let subgroups: Vec<Subgroup> = params
             .activity
@@ -338,12 +334,9 @@ impl Run {
             })
             .collect::<Result<_>>()?;
 
-        let scale = MinMax::fit(data.raw(), dim);
-        let norm = scale.forward(data.raw());
+        let mut setup = Setup::prepare(data, eta.clone(), true);
         let n_rows = data.n_rows();
-        let mb = MotorBabbling::new(select_cols(&norm, dim, &eta), eta.len(), params.q);
         let mut r = rng(params.seed);
-        let space = learning_space(&layout, &scale, &norm);
 
         // Fixed by the first fit's t_max (see `partial_fit`).
         let sigma_f = params
@@ -351,51 +344,24 @@ impl Run {
             .unwrap_or(2.0 * t_max as f64 / n_rows as f64)
             .max(f64::MIN_POSITIVE);
         // The network's search metric (HistoryError drops a Euclidean one).
-        let trainer_metric = space.metric(&eta);
-        let history = (params.history_every > 0).then(|| {
-            let rows = babbling_rows(
-                &norm,
-                dim,
-                &eta,
+        let trainer_metric = setup.space.metric(&eta);
+        if params.history_every > 0 {
+            // Before the run's own babbling, so that the two never hold
+            // their copies of the eta columns at once.
+            let rows = babbling_rows_of(
+                setup.learn_cols(0..n_rows, &eta),
+                eta.len(),
                 params.history_samples,
                 params.q,
                 params.seed ^ HISTORY_STREAM,
             );
-            let metric = Some(&trainer_metric);
-            let h = HistoryError::new(
-                data.raw(),
-                &norm,
-                dim,
-                &eta,
-                &eta,
-                rows,
-                Some(&scale),
-                metric,
-            );
+            setup.attach_history(&eta, rows, Some(&trainer_metric));
             // The brute-force twin searches the history afresh as well.
             if brute_force {
-                h.naive()
-            } else {
-                h
+                setup.naive_history();
             }
-        });
-        let history_raw = match history {
-            Some(_) => data.raw().to_vec(),
-            None => Vec::new(),
-        };
-        let setup = Setup {
-            layout,
-            dim,
-            features: eta.clone(),
-            scale,
-            normalize: true,
-            learn: norm,
-            history,
-            history_raw,
-            space,
-            seen: vec![data.fingerprint()],
-            data_id: data.fingerprint(),
-        };
+        }
+        let mb = MotorBabbling::new(setup.learn_cols(0..n_rows, &eta), eta.len(), params.q);
         let mut net = setup.network(brute_force);
         // Two random, distinct samples (thesis 6.1.3).
         for row in setup.two_rows(&mut r) {
@@ -462,7 +428,7 @@ impl Run {
     /// history as it stands) and the report.
     fn pruned(&self, iterations: usize, progress: Progress<'_>) -> Result<(State, PruneReport)> {
         // The states' eta columns, as Motor Babbling draws them.
-        let eta_rows = select_cols(&self.setup.learn, self.setup.dim, &self.setup.features);
+        let eta_rows = (self.setup).learn_cols(0..self.setup.n_rows(), &self.setup.features);
         let (mut net, mut mb, mut rng) =
             (self.trainer.net.clone(), self.mb.clone(), self.rng.clone());
         let report = prune_offline(
@@ -502,11 +468,9 @@ impl Resumable for Run {
         let Some(rows) = self.setup.add_batch(data)? else {
             return Ok(());
         };
-        let dim = self.setup.dim;
-        let learn = &self.setup.learn[rows.start * dim..rows.end * dim];
         // On a copy of the run (see `resume`): an error leaves the model as it was.
         self.mb
-            .add_rows(&select_cols(learn, dim, &self.setup.features))
+            .add_rows(&self.setup.learn_cols(rows, &self.setup.features))
     }
 
     /// Trains on the run's own states (`_data` was added by `add_states`).
