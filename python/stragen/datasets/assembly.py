@@ -128,8 +128,14 @@ def assemble(
         if opts.degrees and source_degrees:
             out[:, groups["angles"]] = source[:, revolute]  # the generated degrees, exactly
         rows += q.shape[0]
+    out = None  # the last block's view would keep numpy from shrinking `data`
     if rows < capacity:
-        data = data[:rows].copy()
+        # Shrunk in place (no second array of the full size); numpy refuses
+        # when something else holds the array, and it is copied then.
+        try:
+            data.resize((rows, data.shape[1]))
+        except ValueError:
+            data = data[:rows].copy()
     meta = {
         "generator": generator,
         "seed": seed,

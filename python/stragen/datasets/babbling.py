@@ -11,7 +11,7 @@ assembly pipeline of :mod:`~stragen.datasets.assembly`.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -126,28 +126,36 @@ def babble(
     marked = robot if names is None else robot.with_landmarks({name: name for name in names})
     opts = check(marked, False, False, None, ())
     low, high = joint_limits(robot)
-    q, draws = _free_draws(robot, scene, n, low, high, np.random.default_rng(seed))
     parameters = {"n": n, "qlim": robot.qlim.tolist(), "links": names, "draws_per_row": DRAWS_PER_ROW}
-    extra = {
+    extra: dict[str, Any] = {
         "scene": scene.to_dict(),
         "obstacles": [s.to_dict() for s in scene.shapes],
         "padding": scene.padding,
         "disabled_pairs": [list(p) for p in robot.disabled_pairs],
-        "draws": draws,
-        "in_collision": draws - n,
+        "draws": None,  # set by _free_draws once every block is drawn
+        "in_collision": None,
     }
+    # Block by block into the output: no array of every configuration.
+    blocks = _free_draws(robot, scene, n, low, high, np.random.default_rng(seed), extra)
     return assemble(
-        opts, [q], n, source_degrees=False, generator="babble", seed=seed, parameters=parameters, extra_meta=extra
+        opts, blocks, n, source_degrees=False, generator="babble", seed=seed, parameters=parameters, extra_meta=extra
     )
 
 
 def _free_draws(
-    robot: UrdfRobot, scene: Scene, n: int, low: FloatArray, high: FloatArray, rng: np.random.Generator
-) -> tuple[FloatArray, int]:
-    """The first ``n`` free configurations of the stream, and how many
-    candidates it took (up to the ``n``-th free one)."""
+    robot: UrdfRobot,
+    scene: Scene,
+    n: int,
+    low: FloatArray,
+    high: FloatArray,
+    rng: np.random.Generator,
+    meta: dict[str, Any],
+) -> Iterator[FloatArray]:
+    """The first ``n`` free configurations of the stream, block by block;
+    once they are all drawn, how many candidates they took (up to the
+    ``n``-th free one) goes into ``meta["draws"]`` and
+    ``meta["in_collision"]``."""
     budget = DRAWS_PER_ROW * n
-    kept: list[FloatArray] = []
     found = drawn = 0
     used = 0  # candidates up to the last one kept
     while found < n and drawn < budget:
@@ -158,7 +166,7 @@ def _free_draws(
         free = np.flatnonzero(~robot.collides(q, scene))[: n - found]
         if free.size:
             used = drawn + int(free[-1]) + 1
-        kept.append(q[free])
+        yield q[free]
         found += free.size
         drawn += rows
     if found < n:
@@ -167,7 +175,8 @@ def _free_draws(
             f"(free fraction {found / drawn:.2%}); {n} rows need a free fraction of at least "
             f"1/{DRAWS_PER_ROW}: clear the scene, lower its padding or ask fewer rows"
         )
-    return np.concatenate(kept), used
+    meta["draws"] = used
+    meta["in_collision"] = used - n
 
 
 def _check_robot(robot: Any) -> UrdfRobot:

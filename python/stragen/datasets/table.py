@@ -33,6 +33,10 @@ FORMAT = "stragen.dataset"
 FORMAT_VERSION = 1
 """The newest file version this module reads and the one it writes."""
 
+FINITE_CHECK_ROWS = 1 << 16
+"""Rows a Dataset checks for non-finite values at a time (no full-size
+temporary on large data)."""
+
 FloatArray = npt.NDArray[np.float64]
 PathLike = str | os.PathLike[str]
 
@@ -102,12 +106,14 @@ class Dataset:
         data = checks.float_array("data", self.data)
         if data.ndim != 2:
             raise ShapeError(f"data must be a 2-D (L, D) array, got shape {data.shape}")
-        bad = ~np.isfinite(data)
-        if bad.any():
-            r, c = np.argwhere(bad)[0]
-            raise NonFiniteError(
-                f"data holds a non-finite value ({data[r, c]}) at row {int(r)}, column {int(c)}"
-            )
+        # Checked in blocks of rows: no full-size temporary.
+        for start in range(0, data.shape[0], FINITE_CHECK_ROWS):
+            block = data[start : start + FINITE_CHECK_ROWS]
+            if not np.isfinite(block).all():
+                r, c = np.argwhere(~np.isfinite(block))[0]
+                raise NonFiniteError(
+                    f"data holds a non-finite value ({block[r, c]}) at row {start + int(r)}, column {int(c)}"
+                )
         if isinstance(self.columns, str):
             raise LayoutError("columns must be a sequence of names, not one string")
         columns = [c for c in self.columns]

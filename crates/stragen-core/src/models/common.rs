@@ -330,6 +330,22 @@ impl Setup {
         }
     }
 
+    /// Columns `cols` of row `row` in learning units, written into `out`.
+    pub fn learn_row_cols(&self, row: usize, cols: &[usize], out: &mut [f64]) {
+        let x = &self.raw[row * self.dim..(row + 1) * self.dim];
+        match (&self.normalised, self.normalize) {
+            (Some(n), _) => {
+                let x = &n[row * self.dim..(row + 1) * self.dim];
+                out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]);
+            }
+            (None, false) => out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]),
+            (None, true) => out
+                .iter_mut()
+                .zip(cols)
+                .for_each(|(o, &c)| *o = self.scale.forward_value(c, x[c])),
+        }
+    }
+
     /// Columns `cols` of rows `rows` in learning units, row-major.
     pub fn learn_cols(&self, rows: std::ops::Range<usize>, cols: &[usize]) -> Vec<f64> {
         let d = self.dim;

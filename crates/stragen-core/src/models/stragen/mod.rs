@@ -14,7 +14,7 @@ use crate::metrics::{babbling_rows_of, History};
 use crate::progress::{check_finite_every, run_chunked};
 use crate::sampling::{rng, MotorBabbling, Rng};
 use crate::{Result, StragenError};
-use prune::{prune_offline, PruneReport};
+use prune::{prune_offline_with, PruneReport};
 use serde_json::{Map, Value};
 
 crate::params! {
@@ -427,14 +427,15 @@ impl Run {
     /// generator: the run itself can train on. The pruned state (the
     /// history as it stands) and the report.
     fn pruned(&self, iterations: usize, progress: Progress<'_>) -> Result<(State, PruneReport)> {
-        // The states' eta columns, as Motor Babbling draws them.
-        let eta_rows = (self.setup).learn_cols(0..self.setup.n_rows(), &self.setup.features);
+        // Each drawn state's eta columns, read from the run's rows.
+        let setup = &self.setup;
+        let eta_of = |row: usize, q: &mut [f64]| setup.learn_row_cols(row, &setup.features, q);
         let (mut net, mut mb, mut rng) =
             (self.trainer.net.clone(), self.mb.clone(), self.rng.clone());
-        let report = prune_offline(
+        let report = prune_offline_with(
             &mut net,
             &mut mb,
-            &eta_rows,
+            eta_of,
             &mut rng,
             iterations,
             self.done,

@@ -39,11 +39,40 @@ pub fn prune_offline(
     progress: Progress<'_>,
 ) -> Result<PruneReport> {
     let k = net.eta().len();
+    let eta_of = |row: usize, q: &mut [f64]| q.copy_from_slice(&eta_rows[row * k..(row + 1) * k]);
+    prune_offline_with(
+        net,
+        mb,
+        eta_of,
+        rng,
+        iterations,
+        offset,
+        grand_total,
+        progress,
+    )
+}
+
+/// [`prune_offline`] with each drawn row's eta columns written by
+/// `eta_of(row, out)`: a run reads them from its own rows, without a copy
+/// of every row's eta columns.
+#[allow(clippy::too_many_arguments)]
+pub fn prune_offline_with(
+    net: &mut Network,
+    mb: &mut MotorBabbling,
+    mut eta_of: impl FnMut(usize, &mut [f64]),
+    rng: &mut Rng,
+    iterations: usize,
+    offset: usize,
+    grand_total: usize,
+    progress: Progress<'_>,
+) -> Result<PruneReport> {
+    let mut q = vec![0.0; net.eta().len()];
     let mut won = vec![false; net.n_nodes()];
     let mut used = vec![false; net.n_edges()];
     run_chunked(iterations, offset, grand_total, progress, |_| {
         let row = mb.next(rng);
-        if let Some(nt) = net.nearest_two(&eta_rows[row * k..(row + 1) * k]) {
+        eta_of(row, &mut q);
+        if let Some(nt) = net.nearest_two(&q) {
             won[nt.first] = true;
             if let Some(e) = net.find_edge(nt.first, nt.second) {
                 used[e] = true;
