@@ -83,8 +83,10 @@ class _Network:
 
         Notes
         -----
-        Releases the GIL while training. Ctrl-C raises ``KeyboardInterrupt``
-        and leaves the model as it was before the call.
+        Releases the GIL while training, and while copying ``data`` (held
+        once by the model: do not write to the array from another thread
+        during the call). Ctrl-C raises ``KeyboardInterrupt`` and leaves the
+        model as it was before the call.
         """
         return self._train("fit", data, "t_max", t_max, groups, progress)
 

@@ -35,19 +35,6 @@ fn seed(value: Option<i128>) -> PyResult<Option<u64>> {
         .transpose()
 }
 
-/// Validated training data from an array, `[(group, columns)]` and, when
-/// known, each column's unit and period (`None`: linear), carried into the
-/// model's layout.
-pub fn data(
-    points: PyReadonlyArray2<'_, f64>,
-    groups: Vec<(String, Vec<i64>)>,
-    units: Option<Vec<String>>,
-    periods: Option<Vec<Option<f64>>>,
-) -> PyResult<Data> {
-    let layout = layout(&points, groups, units, periods)?;
-    Data::new(copy_rows(points.as_array()), layout).map_err(to_py)
-}
-
 /// The layout of an array's columns: `[(group, columns)]` and, when known,
 /// each column's unit and period (`None`: linear).
 pub fn layout(
@@ -516,7 +503,8 @@ impl PyModel {
         let iterations = count("iterations", iterations)?;
         let q = q.map(|v| count("q", v)).transpose()?;
         let seed = self::seed(seed)?;
-        let data = data(points, groups, None, None)?;
+        let layout = layout(&points, groups, None, None)?;
+        let view = points.as_array();
         let options = ValidationOptions {
             group,
             iterations,
@@ -526,6 +514,7 @@ impl PyModel {
         };
         let snap = self.snapshot();
         let v = long_call(py, None, |report| {
+            let data = Data::new(copy_rows(view), layout)?;
             snap.model.validation_error(&data, &options, report)
         })?;
         Ok((v.raw, v.normalized))
