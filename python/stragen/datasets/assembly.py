@@ -121,14 +121,15 @@ def assemble(
         if select is not None:
             keep = select(q)
             q, source = q[keep], source[keep]
-        out = data[rows : rows + q.shape[0]]
-        _fill(robot, q, out[:, :width], opts.degrees)
+        # Written through views that end here: none outlives the loop, so
+        # numpy can shrink `data` in place below.
+        block = slice(rows, rows + q.shape[0])
+        _fill(robot, q, data[block, :width], opts.degrees)
         if opts.torques:
-            out[:, width:] = robot.gravity_torques(q, opts.masses)
+            data[block, width:] = robot.gravity_torques(q, opts.masses)
         if opts.degrees and source_degrees:
-            out[:, groups["angles"]] = source[:, revolute]  # the generated degrees, exactly
+            data[block, groups["angles"]] = source[:, revolute]  # the generated degrees, exactly
         rows += q.shape[0]
-    out = None  # the last block's view would keep numpy from shrinking `data`
     if rows < capacity:
         # Shrunk in place (no second array of the full size); numpy refuses
         # when something else holds the array, and it is copied then.
