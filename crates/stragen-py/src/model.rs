@@ -1,6 +1,6 @@
 //! The native model class: one Python type over the core's `Model` trait.
 
-use crate::arrays::{matrix, pairs, rows};
+use crate::arrays::{copy_rows, matrix, pairs};
 use crate::call::long_call;
 use crate::errors::{busy, to_py};
 use crate::plan::{path_dict, target};
@@ -35,16 +35,15 @@ fn seed(value: Option<i128>) -> PyResult<Option<u64>> {
         .transpose()
 }
 
-/// Validated training data from an array, `[(group, columns)]` and, when
-/// known, each column's unit and period (`None`: linear), carried into the
-/// model's layout.
-pub fn data(
-    points: PyReadonlyArray2<'_, f64>,
+/// The layout of an array's columns: `[(group, columns)]` and, when known,
+/// each column's unit and period (`None`: linear).
+pub fn layout(
+    points: &PyReadonlyArray2<'_, f64>,
     groups: Vec<(String, Vec<i64>)>,
     units: Option<Vec<String>>,
     periods: Option<Vec<Option<f64>>>,
-) -> PyResult<Data> {
-    let (raw, _n, d) = rows(&points);
+) -> PyResult<Layout> {
+    let d = points.as_array().ncols();
     let groups = groups
         .into_iter()
         .map(|(name, cols)| {
@@ -85,7 +84,7 @@ pub fn data(
             .map_err(to_py)?;
         layout = layout.with_columns(columns).map_err(to_py)?;
     }
-    Data::new(raw, layout).map_err(to_py)
+    Ok(layout)
 }
 
 /// A trained or untrained network of any kind (STRAGEN, GNG, GWR).
@@ -256,8 +255,11 @@ impl PyModel {
         periods: Option<Vec<Option<f64>>>,
     ) -> PyResult<()> {
         let t_max = count("t_max", t_max)?;
-        let data = data(points, groups, units, periods)?;
+        let layout = layout(&points, groups, units, periods)?;
+        let view = points.as_array();
+        // The copy and its checks run with the GIL released, as training.
         self.train(py, progress, move |model, report| {
+            let data = Data::new(copy_rows(view), layout)?;
             model.fit(&data, t_max, report)
         })
     }
@@ -277,8 +279,10 @@ impl PyModel {
         periods: Option<Vec<Option<f64>>>,
     ) -> PyResult<()> {
         let t = count("t", t)?;
-        let data = data(points, groups, units, periods)?;
+        let layout = layout(&points, groups, units, periods)?;
+        let view = points.as_array();
         self.train(py, progress, move |model, report| {
+            let data = Data::new(copy_rows(view), layout)?;
             model.partial_fit(&data, t, report)
         })
     }
@@ -499,7 +503,8 @@ impl PyModel {
         let iterations = count("iterations", iterations)?;
         let q = q.map(|v| count("q", v)).transpose()?;
         let seed = self::seed(seed)?;
-        let data = data(points, groups, None, None)?;
+        let layout = layout(&points, groups, None, None)?;
+        let view = points.as_array();
         let options = ValidationOptions {
             group,
             iterations,
@@ -509,6 +514,7 @@ impl PyModel {
         };
         let snap = self.snapshot();
         let v = long_call(py, None, |report| {
+            let data = Data::new(copy_rows(view), layout)?;
             snap.model.validation_error(&data, &options, report)
         })?;
         Ok((v.raw, v.normalized))
