@@ -52,6 +52,17 @@ fn fk(c: &mut Criterion) {
         }
     }
     group.finish();
+    // The effector pose alone, what `fk` returns: 1e6 poses, 128 MB out.
+    let mut group = c.benchmark_group("fk_effector");
+    group.sample_size(10);
+    let chain = puma();
+    for n in [1_000usize, 1_000_000] {
+        let q = configs(n, chain.dof(), 1);
+        group.bench_with_input(BenchmarkId::new("puma560", n), &n, |b, _| {
+            b.iter(|| black_box(chain.fk(&q).unwrap()))
+        });
+    }
+    group.finish();
 }
 
 fn scenes() -> [(&'static str, Chain, Scene); 2] {

@@ -6,8 +6,9 @@ use crate::arrays::rows;
 use crate::call::long_call;
 use crate::errors::to_py;
 use numpy::ndarray::{Array1, Array3, Array4};
-use numpy::{IntoPyArray, PyArray1, PyArray3, PyArray4, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyArray1, PyArray3, PyArray4, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use std::borrow::Cow;
 use stragen_core::robot::{self, Chain, Convention, DhRow, Joint, LinkGeometry, Scene, Shape};
 use stragen_core::StragenError;
 
@@ -24,9 +25,13 @@ fn matrix4(what: &str, m: &PyReadonlyArray2<'_, f64>) -> PyResult<nalgebra::Matr
     Ok(nalgebra::Matrix4::from_row_slice(&data))
 }
 
-/// Row-major configurations from an `(N, dof)` array, checked by the core.
-fn configurations(chain: &Chain, q: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<f64>> {
-    let (data, _n, d) = rows(q);
+/// Row-major configurations from an `(N, dof)` array, checked by the core:
+/// the array's own memory when it is C-contiguous (a batch of 1e6 PUMA
+/// configurations is 48 MB, whose copy was a tenth of `fk`), else a copy.
+/// The calls read it with the GIL released, as numpy's own loops do: the
+/// docstrings ask not to write to `q` from another thread meanwhile.
+fn configurations<'a>(chain: &Chain, q: &'a PyReadonlyArray2<'_, f64>) -> PyResult<Cow<'a, [f64]>> {
+    let d = q.as_array().ncols();
     if d != chain.dof() {
         return Err(to_py(StragenError::Shape {
             what: "q".into(),
@@ -34,7 +39,12 @@ fn configurations(chain: &Chain, q: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<
             expected: format!("(N, {}), one value per joint", chain.dof()),
         }));
     }
-    Ok(data)
+    // `as_slice` also takes a Fortran-ordered array, whose memory is not
+    // row-major: only a C-contiguous one is read in place.
+    Ok(match q.as_slice() {
+        Ok(slice) if q.is_c_contiguous() => Cow::Borrowed(slice),
+        _ => Cow::Owned(rows(q).0),
+    })
 }
 
 /// A serial chain from DH rows `(a, alpha, d, theta_offset, joint)`, a

@@ -413,6 +413,11 @@ class DHRobot(SolvesIk):
         ShapeError, NonFiniteError, InvalidParameterError
             ``q`` of the wrong shape or number of joints, non-finite or not
             numeric.
+
+        Notes
+        -----
+        ``q`` is read in place, in parallel, with the GIL released: do not
+        write to it from another thread during the call.
         """
         arr, single = self._check_q(q)
         out = self._chain.fk(arr)

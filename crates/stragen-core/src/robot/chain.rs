@@ -143,15 +143,22 @@ impl Chain {
     /// Poses of frames `0..=dof` for one configuration, written into
     /// `out` (`dof + 1` poses); the tool is not applied.
     pub fn walk(&self, q: &[f64], out: &mut [Pose]) {
+        self.walk_with(q, |i, pose| out[i] = *pose);
+    }
+
+    /// The walk of [`Chain::walk`], calling `frame(i, pose)` for frames
+    /// `0..=dof` in order; returns the last frame.
+    #[inline(always)]
+    fn walk_with(&self, q: &[f64], mut frame: impl FnMut(usize, &Pose)) -> Pose {
         let mut pose = self.base;
-        out[0] = pose;
+        frame(0, &pose);
         let standard = self.convention == Convention::Standard;
         for (i, row) in self.rows.iter().enumerate() {
             let (ca, sa) = self.twist[i];
             let (ct, st, d) = match row.joint {
                 Joint::Revolute => {
-                    let theta = q[i] + row.theta_offset;
-                    (theta.cos(), theta.sin(), row.d)
+                    let (st, ct) = sin_cos(q[i] + row.theta_offset);
+                    (ct, st, row.d)
                 }
                 Joint::Prismatic => (row.theta_offset.cos(), row.theta_offset.sin(), q[i] + row.d),
             };
@@ -174,8 +181,9 @@ impl Chain {
                 }
                 pose.rotate_x(ca, sa);
             }
-            out[i + 1] = pose;
+            frame(i + 1, &pose);
         }
+        pose
     }
 
     /// `pose @ tool`: the effector pose of the last frame.
@@ -189,6 +197,14 @@ impl Chain {
     pub fn effector(&self, q: &[f64], scratch: &mut [Pose]) -> Pose {
         self.walk(q, scratch);
         let mut pose = scratch[self.dof()];
+        self.apply_tool(&mut pose);
+        pose
+    }
+
+    /// [`Chain::effector`] without storing the frames (batched `fk`: a
+    /// PUMA pose was 7 pose copies).
+    pub fn effector_only(&self, q: &[f64]) -> Pose {
+        let mut pose = self.walk_with(q, |_, _| {});
         self.apply_tool(&mut pose);
         pose
     }
@@ -210,6 +226,28 @@ impl Chain {
     /// As [`Chain::check_q`].
     pub fn fk(&self, q: &[f64]) -> Result<Vec<f64>> {
         Kinematics::fk(self, q)
+    }
+}
+
+/// `(x.sin(), x.cos())`: with glibc in one call of its `sincos`, which
+/// computes both with the same code as `sin` and `cos`, so with the same
+/// bits (tested); elsewhere two calls. The trigonometry is most of a pose's
+/// cost.
+#[inline(always)]
+fn sin_cos(x: f64) -> (f64, f64) {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        extern "C" {
+            fn sincos(x: f64, sin: *mut f64, cos: *mut f64);
+        }
+        let (mut s, mut c) = (0.0, 0.0);
+        // SAFETY: sincos writes one f64 through each valid pointer.
+        unsafe { sincos(x, &mut s, &mut c) };
+        (s, c)
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    {
+        (x.sin(), x.cos())
     }
 }
 
@@ -239,5 +277,70 @@ impl Kinematics for Chain {
         let mut pose = frames[self.rows.len()];
         self.apply_tool(&mut pose);
         pose
+    }
+
+    fn effector_only(&self, q: &[f64], _scratch: &mut [Pose]) -> Pose {
+        Chain::effector_only(self, q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn sin_cos_gives_the_bits_of_sin_and_cos() {
+        let mut r = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(9);
+        for i in 0..200_000 {
+            // Joint angles, and the far range where argument reduction works.
+            let x: f64 = match i % 4 {
+                0 => r.random_range(-7.0..7.0),
+                1 => r.random_range(-1e-8..1e-8),
+                2 => r.random_range(-1e6..1e6),
+                _ => r.random_range(-1e300..1e300),
+            };
+            let (s, c) = sin_cos(x);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (x.sin().to_bits(), x.cos().to_bits()),
+                "{x}"
+            );
+        }
+        let (s, c) = sin_cos(f64::NAN);
+        assert!(s.is_nan() && c.is_nan());
+    }
+
+    /// `fk` (which stores no frame) gives the bits of the last frame of
+    /// `frames` times the tool, in both conventions, prismatic joints and a
+    /// base and tool included.
+    #[test]
+    fn effector_equals_the_last_frame_with_the_tool() {
+        use nalgebra::{Matrix4, Rotation3, Vector3};
+        let rows = vec![
+            DhRow::revolute(0.1, 0.5, 0.3, 0.2),
+            DhRow::prismatic(0.2, -0.7, 0.1, 0.4),
+            DhRow::revolute(0.4, 0.0, -0.2, -0.3),
+            DhRow::revolute(0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0),
+        ];
+        let base = Rotation3::from_euler_angles(0.3, -0.2, 0.9).to_homogeneous()
+            * Matrix4::new_translation(&Vector3::new(0.5, -0.1, 0.2));
+        let tool = Matrix4::new_translation(&Vector3::new(0.02, 0.03, 0.15));
+        let mut r = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(10);
+        let q: Vec<f64> = (0..4 * 50).map(|_| r.random_range(-3.0..3.0)).collect();
+        for convention in [Convention::Standard, Convention::Modified] {
+            let chain = Chain::new(rows.clone(), convention, Some(base), Some(tool), None).unwrap();
+            let fk = chain.fk(&q).unwrap();
+            let mut poses = vec![Pose::identity(); 5];
+            for (k, (pose, row)) in fk.chunks_exact(16).zip(q.chunks_exact(4)).enumerate() {
+                chain.walk(row, &mut poses);
+                let mut last = poses[4];
+                chain.apply_tool(&mut last);
+                assert_eq!(chain.effector(row, &mut poses), chain.effector_only(row));
+                let mut want = [0.0; 16];
+                last.write_row_major(&mut want);
+                assert_eq!(pose, want, "{convention:?}, configuration {k}");
+            }
+        }
     }
 }

@@ -44,6 +44,12 @@ pub trait Kinematics: Sync {
         self.tip(scratch)
     }
 
+    /// The same pose, `scratch` left in any state (a model may then skip
+    /// storing the frames): what batched [`Kinematics::fk`] computes.
+    fn effector_only(&self, q: &[f64], scratch: &mut [Pose]) -> Pose {
+        self.effector(q, scratch)
+    }
+
     /// Checks row-major configurations `q` (`dof` values per row, all
     /// finite); returns the number of rows. `what` names the input.
     ///
@@ -121,7 +127,7 @@ pub trait Kinematics: Sync {
         let k = self.n_frames();
         let init = || vec![Pose::identity(); k];
         Ok(per_row(q, self.dof(), 16, 0.0, init, |poses, row, out| {
-            self.effector(row, poses).write_row_major(out);
+            self.effector_only(row, poses).write_row_major(out);
         }))
     }
 }
