@@ -485,6 +485,13 @@ pub(crate) struct AgeScratch {
 }
 
 impl AgeScratch {
+    /// The nodes the last [`AgeScratch::age_and_prune`] removed, in the
+    /// order it removed them (each by `Network::remove_node`, the last node
+    /// taking the removed id).
+    pub fn removed(&self) -> &[usize] {
+        &self.cut
+    }
+
     /// Thesis 4.1 steps 7-8 (and 5.1 step 7 with Marsland's deletion step):
     /// ages every edge of `s1` by one, removes those older than `max_age`,
     /// then the nodes this left without an edge. Only `s1`'s edges age, so

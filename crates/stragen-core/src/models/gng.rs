@@ -31,6 +31,7 @@ use super::common::{
     check_common, check_groups, restore_plain, resume, validation_cols, validation_label,
     AgeScratch, Resumable, Setup, SignalRun, SignalStep, VALIDATION_Q,
 };
+use super::error_tree::ErrorTree;
 use super::{Data, Model, Progress, State};
 use crate::graph::Network;
 use crate::history_schedule::HistorySchedule;
@@ -194,20 +195,33 @@ impl Decay {
         }
     }
 
+    /// Node `i`'s error now: what [`Decay::touch`] would store.
+    #[inline]
+    fn current(&self, net: &Network, i: usize) -> f64 {
+        let gap = self.cycle - net.stamp[i];
+        if self.mode == DecayMode::Naive || gap == 0 {
+            return net.error[i];
+        }
+        let f = match self.pow.get(gap as usize) {
+            Some(&f) => f,
+            None => self.beta.powf(gap as f64),
+        };
+        net.error[i] * f
+    }
+
     /// Brings node `i`'s stored error up to date.
     #[inline]
     fn touch(&self, net: &mut Network, i: usize) {
-        if self.mode == DecayMode::Lazy {
-            let gap = self.cycle - net.stamp[i];
-            if gap > 0 {
-                let f = match self.pow.get(gap as usize) {
-                    Some(&f) => f,
-                    None => self.beta.powf(gap as f64),
-                };
-                net.error[i] *= f;
-                net.stamp[i] = self.cycle;
-            }
+        if self.mode == DecayMode::Lazy && self.cycle != net.stamp[i] {
+            net.error[i] = self.current(net, i);
+            net.stamp[i] = self.cycle;
         }
+    }
+
+    /// Node `i`'s key in the [`ErrorTree`]: the errors' order at any cycle.
+    #[inline]
+    fn key(&self, net: &Network, i: usize) -> f64 {
+        net.error[i].ln() - net.stamp[i] as f64 * self.beta.ln()
     }
 
     /// Brings every node's error up to date.
@@ -412,8 +426,11 @@ fn start_run(params: &GngParams, data: &Data, mode: DecayMode, brute: bool) -> R
         ages: AgeScratch::default(),
         history: History::default(),
         utility: Utility::default(),
+        largest: None,
+        candidates: Vec::new(),
         net,
     };
+    let trainer = trainer.with_error_tree();
     Ok(SignalRun::new(
         setup,
         data,
@@ -463,6 +480,11 @@ struct Trainer {
     w_r: Vec<f64>,
     ages: AgeScratch,
     utility: Utility,
+    /// The errors' order, for the node of largest error without a scan
+    /// (the lazy decay; `None` for the naive twin, which scans).
+    largest: Option<ErrorTree>,
+    /// Scratch: the tree's candidates for the largest error.
+    candidates: Vec<usize>,
 }
 
 /// GNG-U's utilities (Fritzke 1997), by node serial (a node keeps its
@@ -519,6 +541,9 @@ impl Trainer {
         // Step 5: squared distance on the features.
         self.decay.touch(net, s1);
         net.error[s1] += nt.first_sq;
+        if let Some(tree) = &mut self.largest {
+            tree.set(s1, self.decay.key(net, s1));
+        }
         if p.utility.is_some() {
             // GNG-U: what the error would grow by without s1.
             let s = net.serials()[s1];
@@ -534,6 +559,11 @@ impl Trainer {
         }
         // Steps 7-8.
         self.ages.age_and_prune(net, s1, p.max_age);
+        if let Some(tree) = &mut self.largest {
+            for &n in self.ages.removed() {
+                tree.swap_remove(n);
+            }
+        }
         // Step 9.
         if t.is_multiple_of(p.lam) {
             self.insert(t);
@@ -585,6 +615,53 @@ impl Trainer {
                 net.remove_node(n);
             }
         }
+        // Every error was brought up to date, and nodes renamed.
+        self.rebuild_error_tree();
+    }
+
+    /// The trainer with its error tree (lazy decay only).
+    fn with_error_tree(mut self) -> Trainer {
+        if self.decay.mode == DecayMode::Lazy {
+            self.largest = Some(ErrorTree::default());
+            self.rebuild_error_tree();
+        }
+        self
+    }
+
+    /// The error tree built afresh from every node.
+    fn rebuild_error_tree(&mut self) {
+        if self.largest.is_some() {
+            let (net, decay) = (&self.net, &self.decay);
+            self.largest = Some(ErrorTree::from_keys(
+                (0..net.n_nodes()).map(|i| decay.key(net, i)),
+            ));
+        }
+    }
+
+    /// The node of largest error now, the lower id on ties (as a scan of
+    /// every node brought up to date finds it).
+    fn largest_error(&mut self) -> usize {
+        let net = &mut self.net;
+        let Some(tree) = &self.largest else {
+            self.decay.sync_all(net);
+            let mut q = 0;
+            for i in 1..net.n_nodes() {
+                if net.error[i] > net.error[q] {
+                    q = i;
+                }
+            }
+            return q;
+        };
+        tree.candidates(&mut self.candidates);
+        let mut q = self.candidates[0];
+        let mut eq = self.decay.current(net, q);
+        for &i in &self.candidates[1..] {
+            let e = self.decay.current(net, i);
+            if e > eq {
+                (q, eq) = (i, e);
+            }
+        }
+        q
     }
 
     /// Step 9: a node r between q (largest error) and f (q's neighbour with
@@ -600,25 +677,22 @@ impl Trainer {
             // work a lambda signals once the map is capped.
             return;
         }
-        self.decay.sync_all(net);
-        let mut q = 0;
-        for i in 1..net.n_nodes() {
-            if net.error[i] > net.error[q] {
-                q = i;
-            }
-        }
-        let mut f: Option<usize> = None;
+        let q = self.largest_error();
+        let net = &mut self.net;
+        let decay = &self.decay;
+        let mut f: Option<(usize, f64)> = None;
         for &(n, _) in net.adjacency(q) {
             let n = n as usize;
+            let e = decay.current(net, n);
             let better = match f {
                 None => true,
-                Some(b) => net.error[n] > net.error[b] || (net.error[n] == net.error[b] && n < b),
+                Some((b, eb)) => e > eb || (e == eb && n < b),
             };
             if better {
-                f = Some(n);
+                f = Some((n, e));
             }
         }
-        let Some(f) = f else {
+        let Some((f, _)) = f else {
             return;
         };
         net.midpoint_of(q, f, &mut self.w_r);
@@ -627,10 +701,17 @@ impl Trainer {
         net.connect(q, r);
         net.connect(r, f);
         let alpha = self.params.alpha;
+        decay.touch(net, q);
+        decay.touch(net, f);
         net.error[q] *= alpha;
         net.error[f] *= alpha;
         net.error[r] = (net.error[q] + net.error[f]) / 2.0;
-        self.decay.adopt(net, r);
+        decay.adopt(net, r);
+        if let Some(tree) = &mut self.largest {
+            tree.set(q, decay.key(net, q));
+            tree.set(f, decay.key(net, f));
+            tree.push(decay.key(net, r));
+        }
         if self.params.utility.is_some() {
             let serials = net.serials();
             let (sq, sf, sr) = (serials[q], serials[f], serials[r]);
@@ -749,23 +830,30 @@ pub(crate) mod tests {
     #[test]
     fn lazy_decay_matches_the_naive_twin() {
         let data = annulus(1500, 3);
-        // The last case is capped at 2900 of 20000 signals: its errors then
-        // stay lazy over gaps far longer than lam.
-        for (features, beta, max_nodes) in [
-            (effector(), 0.995, None),
-            (Vec::new(), 0.9, None),
-            (effector(), 1.0, None),
-            (effector(), 0.995, Some(60)),
+        // The fourth case is capped at 2900 of 20000 signals: its errors then
+        // stay lazy over gaps far longer than lam. The last ages edges out
+        // after 2 signals, so nodes left without an edge are removed (and the
+        // error tree follows the renames).
+        for (features, beta, max_nodes, max_age) in [
+            (effector(), 0.995, None, 20),
+            (Vec::new(), 0.9, None, 20),
+            (effector(), 1.0, None, 20),
+            (effector(), 0.995, Some(60), 20),
+            (effector(), 0.995, None, 2),
         ] {
             let params = GngParams {
                 features,
                 beta,
                 lam: 50,
-                max_age: 20,
+                max_age,
                 max_nodes,
                 ..Default::default()
             };
             let lazy = fit(params.clone(), &data, 20_000);
+            if max_age == 2 {
+                let n = lazy.network().unwrap().n_nodes();
+                assert!(n < 2 + 20_000 / 50, "no node was removed ({n} nodes)");
+            }
             let mut naive = GngModel::new(params).unwrap();
             naive.fit_naive_decay(&data, 20_000).unwrap();
             let (a, b) = (lazy.network().unwrap(), naive.network().unwrap());
@@ -794,8 +882,11 @@ pub(crate) mod tests {
             ages: AgeScratch::default(),
             history: History::default(),
             utility: Utility::default(),
+            largest: None,
+            candidates: Vec::new(),
             net,
         }
+        .with_error_tree()
     }
 
     /// The square shifted by `dx` along x.

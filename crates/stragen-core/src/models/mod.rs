@@ -16,6 +16,7 @@ pub mod chl;
 pub mod common;
 pub mod data;
 pub mod edit;
+pub(crate) mod error_tree;
 pub mod gcs;
 pub mod gng;
 pub mod gwr;
