@@ -12,10 +12,14 @@
 //! signal. That is done lazily: a cycle counter counts the decays applied so
 //! far and each node's `stamp` says up to which cycle its stored error is
 //! current; a node's error is brought up to date (one multiplication by a
-//! precomputed power of `beta`) when it wins and, for every node, every `lam`
-//! signals, when the node of largest error is sought. No step costs O(N)
-//! except the insertion step, which scans the nodes anyway, and none at all
-//! once `max_nodes` stops the insertions. The naive twin
+//! power of `beta`) when it wins or takes part in an insertion. The node of
+//! largest error comes from a tournament tree over the errors' log keys
+//! ([`super::error_tree`]), compared exactly among near ties, so no step
+//! costs O(N) (GNG-U's removal, which reads every utility, aside). Before
+//! the tree (December 2026) every error was brought up to date every `lam`
+//! signals, which split the powers of `beta` differently: the errors differ
+//! from then by a few ulps, and the networks only where two errors tied
+//! within that rounding. The naive twin
 //! ([`GngModel::fit_naive_decay`]) multiplies every error every step; the two
 //! round differently (one product `E * beta^k` against `k` products), by a few
 //! ulps a step, so their errors agree to a relative 1e-12 or so. Only the
