@@ -12,14 +12,16 @@
 //! signal. That is done lazily: a cycle counter counts the decays applied so
 //! far and each node's `stamp` says up to which cycle its stored error is
 //! current; a node's error is brought up to date (one multiplication by a
-//! power of `beta`) when it wins or takes part in an insertion. The node of
-//! largest error comes from a tournament tree over the errors' log keys
-//! ([`super::error_tree`]), compared exactly among near ties, so no step
-//! costs O(N) (GNG-U's removal, which reads every utility, aside). Before
-//! the tree (December 2026) every error was brought up to date every `lam`
-//! signals, which split the powers of `beta` differently: the errors differ
-//! from then by a few ulps, and the networks only where two errors tied
-//! within that rounding. The naive twin
+//! power of `beta`) when it wins or takes part in an insertion, and, on maps
+//! of fewer than 4096 nodes, every `lam` signals, when a scan seeks the node
+//! of largest error. From 4096 nodes on it comes from a tournament tree over
+//! the errors' log keys instead ([`super::error_tree`]; compared exactly
+//! among near ties), so no step costs O(N) (GNG-U's removal, which reads
+//! every utility, aside). Those maps' errors are no longer all brought up to
+//! date together, which splits the powers of `beta` differently than before
+//! the tree (December 2026): their errors differ from then by a few ulps,
+//! and the networks only where two errors tie within that rounding. The
+//! naive twin
 //! ([`GngModel::fit_naive_decay`]) multiplies every error every step; the two
 //! round differently (one product `E * beta^k` against `k` products), by a few
 //! ulps a step, so their errors agree to a relative 1e-12 or so. Only the
@@ -169,6 +171,8 @@ struct Decay {
     cycle: u64,
     /// `pow[k] = beta^k`, for every gap that can occur.
     pow: Vec<f64>,
+    /// `ln(beta)`, for the error tree's keys.
+    ln_beta: f64,
 }
 
 impl Decay {
@@ -187,6 +191,7 @@ impl Decay {
             beta,
             cycle: 0,
             pow,
+            ln_beta: beta.ln(),
         }
     }
 
@@ -225,7 +230,7 @@ impl Decay {
     /// Node `i`'s key in the [`ErrorTree`]: the errors' order at any cycle.
     #[inline]
     fn key(&self, net: &Network, i: usize) -> f64 {
-        net.error[i].ln() - net.stamp[i] as f64 * self.beta.ln()
+        net.error[i].ln() - net.stamp[i] as f64 * self.ln_beta
     }
 
     /// Brings every node's error up to date.
@@ -434,7 +439,6 @@ fn start_run(params: &GngParams, data: &Data, mode: DecayMode, brute: bool) -> R
         candidates: Vec::new(),
         net,
     };
-    let trainer = trainer.with_error_tree();
     Ok(SignalRun::new(
         setup,
         data,
@@ -470,6 +474,23 @@ impl SignalStep for Trainer {
     fn parts(&mut self) -> (&Network, &mut History) {
         (&self.net, &mut self.history)
     }
+}
+
+/// Nodes from which the largest error is found with the error tree.
+const TREE_NODES: usize = 4096;
+
+#[cfg(test)]
+thread_local! {
+    /// Tests: the tree from this many nodes instead.
+    static TREE_FROM: std::cell::Cell<usize> = const { std::cell::Cell::new(TREE_NODES) };
+}
+
+/// [`TREE_NODES`], or the tests' choice.
+fn tree_from() -> usize {
+    #[cfg(test)]
+    return TREE_FROM.get();
+    #[cfg(not(test))]
+    TREE_NODES
 }
 
 /// The training loop's state and scratch space.
@@ -623,13 +644,23 @@ impl Trainer {
         self.rebuild_error_tree();
     }
 
-    /// The trainer with its error tree (lazy decay only).
-    fn with_error_tree(mut self) -> Trainer {
-        if self.decay.mode == DecayMode::Lazy {
+    /// Keeps the error tree while the map has at least [`tree_from`] nodes
+    /// (lazy decay only), half that before it is dropped again. Smaller
+    /// maps scan: keeping the tree costs a logarithm and a tree update a
+    /// signal, which on the thesis's 202-node map was a sixth of the fit,
+    /// where a scan every `lam` signals costs less than a tenth of that.
+    fn choose_error_search(&mut self) {
+        let n = self.net.n_nodes();
+        let from = tree_from();
+        if self.decay.mode != DecayMode::Lazy {
+            return;
+        }
+        if self.largest.is_none() && n >= from {
             self.largest = Some(ErrorTree::default());
             self.rebuild_error_tree();
+        } else if self.largest.is_some() && n < from / 2 {
+            self.largest = None;
         }
-        self
     }
 
     /// The error tree built afresh from every node.
@@ -681,6 +712,7 @@ impl Trainer {
             // work a lambda signals once the map is capped.
             return;
         }
+        self.choose_error_search();
         let q = self.largest_error();
         let net = &mut self.net;
         let decay = &self.decay;
@@ -853,7 +885,14 @@ pub(crate) mod tests {
                 max_nodes,
                 ..Default::default()
             };
+            // The error tree from the first insertion on (the default
+            // keeps it for maps of 4096 nodes and more).
+            TREE_FROM.set(0);
             let lazy = fit(params.clone(), &data, 20_000);
+            TREE_FROM.set(TREE_NODES);
+            let scanned = fit(params.clone(), &data, 20_000);
+            let (a, b) = (lazy.network().unwrap(), scanned.network().unwrap());
+            assert_eq!((a.all_weights(), a.edges()), (b.all_weights(), b.edges()));
             if max_age == 2 {
                 let n = lazy.network().unwrap().n_nodes();
                 assert!(n < 2 + 20_000 / 50, "no node was removed ({n} nodes)");
@@ -890,7 +929,6 @@ pub(crate) mod tests {
             candidates: Vec::new(),
             net,
         }
-        .with_error_tree()
     }
 
     /// The square shifted by `dx` along x.
