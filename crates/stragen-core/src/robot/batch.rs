@@ -38,18 +38,20 @@ where
 /// Outputs above which the pages are asked to be huge: 4 MiB.
 const HUGE_BYTES: usize = 1 << 22;
 
-/// `len` copies of `fill`, written by every thread. A batch of 1e6 poses
-/// writes 128 MB: in 4 KiB pages that is 31 000 page faults, which the
-/// threads take one at a time; on Linux the allocation is first advised to
-/// use huge pages (`MADV_HUGEPAGE`, honoured where transparent huge pages
-/// are `always` or `madvise`). Only the speed depends on it.
+/// `len` copies of `fill`. Every caller fills with a zero (0.0, false),
+/// which `vec!` allocates zeroed: a large output is fresh zero pages, each
+/// mapped when the task computing its rows first writes it, so the 128 MB
+/// of a batch of 1e6 poses is written once, not filled first (a fifth of
+/// `fk`). On Linux the allocation is advised to use huge pages
+/// (`MADV_HUGEPAGE`, honoured where transparent huge pages are `always` or
+/// `madvise`): 31 000 faults of 4 KiB pages become 64. Only the speed
+/// depends on either.
 fn filled<T: Copy + Send + Sync>(len: usize, fill: T) -> Vec<T> {
-    let mut out: Vec<T> = Vec::with_capacity(len);
+    let mut out = vec![fill; len];
     let bytes = len.saturating_mul(std::mem::size_of::<T>());
     if bytes >= HUGE_BYTES {
         advise_huge(out.as_mut_ptr().cast(), bytes);
     }
-    out.par_extend(rayon::iter::repeat_n(fill, len));
     out
 }
 
