@@ -6,7 +6,7 @@ use crate::index::Index;
 use crate::layout::select_cols;
 use crate::normalize::MinMax;
 use crate::progress::Progress;
-use crate::sampling::{rng, MotorBabbling};
+use crate::sampling::{rng, BabblingInPlace, MotorBabbling};
 use crate::{Result, StragenError};
 use serde::{Deserialize, Serialize};
 
@@ -102,13 +102,11 @@ pub fn babbling_rows(
     q: usize,
     seed: u64,
 ) -> Vec<usize> {
-    babbling_rows_of(
-        select_cols(data, dim, cols),
-        cols.len(),
-        iterations,
-        q,
-        seed,
-    )
+    // In place: the columns are not copied (twice, as the training's
+    // babbling keeps them) for a few draws out of a large data set.
+    let mut mb = BabblingInPlace::new(data, dim, cols, q);
+    let mut r = rng(seed);
+    (0..iterations).map(|_| mb.next(&mut r)).collect()
 }
 
 /// [`babbling_rows`] over rows already reduced to the babbling's `k`
@@ -283,7 +281,7 @@ pub fn validation_error(
     // Stream the draws in blocks: any number of iterations in bounded memory.
     let scale = MinMax::fit(data_raw, dim);
     let (nodes_norm, data_norm) = (scale.forward(nodes_raw), scale.forward(data_raw));
-    let mut mb = MotorBabbling::new(select_cols(data_raw, dim, cols), cols.len(), q);
+    let mut mb = BabblingInPlace::new(data_raw, dim, cols, q);
     let mut r = rng(seed);
     let (mut raw, mut normalized) = (0.0, 0.0);
     let mut rows = Vec::with_capacity(iterations.min(1 << 16));

@@ -180,53 +180,168 @@ impl MotorBabbling {
             return 0;
         };
         let (pool, _) = self.pool_eta.as_chunks::<K>();
-        let m = pool.len();
-        let (mut best_pos, mut best_d) = (0, f64::INFINITY);
-        let mut offer = |pos: usize| {
-            let d = crate::geometry::sq_dist(&pool[pos], &p);
-            if d < best_d {
-                (best_pos, best_d) = (pos, d);
-            }
-        };
-        if m <= self.q {
-            // Fewer left than candidates: consider them all.
-            (0..m).for_each(offer);
-        } else if m <= u32::MAX as usize {
-            // Two candidates from each 64-bit draw, low half first (32-bit
-            // multiply-shift; the bias is below m / 2^32).
-            let m64 = m as u64;
-            for _ in 0..self.q / 2 {
-                let r = rng.next_u64();
-                offer((((r & 0xFFFF_FFFF) * m64) >> 32) as usize);
-                offer((((r >> 32) * m64) >> 32) as usize);
-            }
-            if self.q % 2 == 1 {
-                let r = rng.next_u64();
-                offer((((r & 0xFFFF_FFFF) * m64) >> 32) as usize);
-            }
-        } else {
-            for _ in 0..self.q {
-                offer(below(rng, m));
-            }
-        }
-        best_pos
+        let mut best = Best::default();
+        candidates(self.q, pool.len(), true, rng, |pos| {
+            best.offer(pos, crate::geometry::sq_dist(&pool[pos], &p));
+        });
+        best.pos
     }
 
     /// [`MotorBabbling::pick`] for any number of columns.
     fn pick_any(&self, prev: usize, rng: &mut Rng) -> usize {
         let k = self.k;
         let p = &self.eta[prev * k..prev * k + k];
-        let m = self.pool.len();
-        let all = m <= self.q;
-        let (mut best_pos, mut best_d) = (0, f64::INFINITY);
-        for i in 0..if all { m } else { self.q } {
-            let pos = if all { i } else { below(rng, m) };
-            let d = crate::geometry::sq_dist(&self.pool_eta[pos * k..pos * k + k], p);
-            if d < best_d {
-                (best_pos, best_d) = (pos, d);
-            }
+        let mut best = Best::default();
+        candidates(self.q, self.pool.len(), false, rng, |pos| {
+            best.offer(
+                pos,
+                crate::geometry::sq_dist(&self.pool_eta[pos * k..pos * k + k], p),
+            );
+        });
+        best.pos
+    }
+}
+
+/// The nearest candidate so far, the first on ties.
+struct Best {
+    pos: usize,
+    sq: f64,
+}
+
+impl Default for Best {
+    fn default() -> Best {
+        Best {
+            pos: 0,
+            sq: f64::INFINITY,
         }
-        best_pos
+    }
+}
+
+impl Best {
+    #[inline(always)]
+    fn offer(&mut self, pos: usize, sq: f64) {
+        if sq < self.sq {
+            (self.pos, self.sq) = (pos, sq);
+        }
+    }
+}
+
+/// Calls `offer(pos)` for the candidate positions of one draw from a pool
+/// of `m`: every position when `m <= q`, else `q` uniform ones; `paired`
+/// (1 to 4 columns) takes two from each 64-bit draw, low half first
+/// (32-bit multiply-shift; the bias is below m / 2^32), else one
+/// [`below`] a candidate. This order is the babbling stream.
+#[inline(always)]
+fn candidates(q: usize, m: usize, paired: bool, rng: &mut Rng, mut offer: impl FnMut(usize)) {
+    if m <= q {
+        // Fewer left than candidates: consider them all.
+        (0..m).for_each(offer);
+    } else if paired && m <= u32::MAX as usize {
+        let m64 = m as u64;
+        for _ in 0..q / 2 {
+            let r = rng.next_u64();
+            offer((((r & 0xFFFF_FFFF) * m64) >> 32) as usize);
+            offer((((r >> 32) * m64) >> 32) as usize);
+        }
+        if q % 2 == 1 {
+            let r = rng.next_u64();
+            offer((((r & 0xFFFF_FFFF) * m64) >> 32) as usize);
+        }
+    } else {
+        for _ in 0..q {
+            offer(below(rng, m));
+        }
+    }
+}
+
+/// Motor Babbling over the rows of a data set read in place: the rows
+/// [`MotorBabbling`] draws over the same columns, with the same seed, one
+/// for one, without copying the columns (its pool holds row numbers only).
+/// For the few draws of validation samples out of a large data set, where
+/// [`MotorBabbling`]'s two copies of the columns were a large part of a
+/// fit's memory.
+pub struct BabblingInPlace<'a> {
+    data: &'a [f64],
+    dim: usize,
+    cols: &'a [usize],
+    n: usize,
+    q: usize,
+    pool: Vec<u32>,
+    last: Option<usize>,
+}
+
+impl<'a> BabblingInPlace<'a> {
+    /// A sampler over the rows of `data` (row-major, `dim` columns, at
+    /// least one row), measured on columns `cols`, with `q >= 1`
+    /// candidates a draw.
+    pub fn new(data: &'a [f64], dim: usize, cols: &'a [usize], q: usize) -> BabblingInPlace<'a> {
+        let n = data.len() / dim.max(1);
+        BabblingInPlace {
+            data,
+            dim,
+            cols,
+            n,
+            q: q.max(1),
+            pool: Vec::new(),
+            last: None,
+        }
+    }
+
+    /// Row `row` on the columns, as `[f64; K]`.
+    #[inline(always)]
+    fn point<const K: usize>(&self, row: usize) -> [f64; K] {
+        std::array::from_fn(|j| self.data[row * self.dim + self.cols[j]])
+    }
+
+    /// The next row: [`MotorBabbling::next`]'s.
+    pub fn next(&mut self, rng: &mut Rng) -> usize {
+        if self.pool.is_empty() {
+            self.pool.extend(0..self.n as u32);
+        }
+        let pos = match self.last {
+            None => below(rng, self.pool.len()),
+            Some(prev) => match self.cols.len() {
+                1 => self.pick::<1>(prev, rng),
+                2 => self.pick::<2>(prev, rng),
+                3 => self.pick::<3>(prev, rng),
+                4 => self.pick::<4>(prev, rng),
+                _ => self.pick_any(prev, rng),
+            },
+        };
+        let row = self.pool.swap_remove(pos) as usize;
+        self.last = Some(row);
+        row
+    }
+
+    #[inline(always)]
+    fn pick<const K: usize>(&self, prev: usize, rng: &mut Rng) -> usize {
+        let p: [f64; K] = self.point(prev);
+        let mut best = Best::default();
+        candidates(self.q, self.pool.len(), true, rng, |pos| {
+            let c: [f64; K] = self.point(self.pool[pos] as usize);
+            best.offer(pos, crate::geometry::sq_dist(&c, &p));
+        });
+        best.pos
+    }
+
+    fn pick_any(&self, prev: usize, rng: &mut Rng) -> usize {
+        let at = |row: usize| -> Vec<f64> {
+            self.cols
+                .iter()
+                .map(|&c| self.data[row * self.dim + c])
+                .collect()
+        };
+        let p = at(prev);
+        let mut c = vec![0.0; self.cols.len()];
+        let mut best = Best::default();
+        candidates(self.q, self.pool.len(), false, rng, |pos| {
+            let row = self.pool[pos] as usize;
+            for (slot, &col) in c.iter_mut().zip(self.cols) {
+                *slot = self.data[row * self.dim + col];
+            }
+            best.offer(pos, crate::geometry::sq_dist(&c, &p));
+        });
+        best.pos
     }
 }
 
@@ -277,6 +392,37 @@ mod tests {
         let mut two = MotorBabbling::new(eta[..10].to_vec(), 2, 3);
         assert!(two.add_rows(&[1.0, 2.0, 3.0]).is_err());
         assert_eq!(two.len(), 5);
+    }
+
+    /// The in-place sampler draws the rows of the sampler over copied
+    /// columns, one for one, over several passes, for 1 to 7 columns.
+    #[test]
+    fn babbling_in_place_draws_the_same_rows() {
+        let dim = 9;
+        let data: Vec<f64> = (0..300 * dim)
+            .map(|i| ((i * 7919) % 1000) as f64 / 37.0)
+            .collect();
+        for cols in [
+            &[4][..],
+            &[1, 7],
+            &[8, 0, 3],
+            &[2, 3, 4, 5],
+            &[0, 1, 2, 3, 4, 5, 6],
+        ] {
+            for q in [1, 5, 100, 400] {
+                let eta = crate::layout::select_cols(&data, dim, cols);
+                let mut copied = MotorBabbling::new(eta, cols.len(), q);
+                let mut in_place = BabblingInPlace::new(&data, dim, cols, q);
+                let (mut a, mut b) = (rng(6), rng(6));
+                for draw in 0..700 {
+                    assert_eq!(
+                        copied.next(&mut a),
+                        in_place.next(&mut b),
+                        "{cols:?}, q {q}, draw {draw}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
