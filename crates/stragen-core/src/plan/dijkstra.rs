@@ -4,9 +4,11 @@
 //! A better distance pushes a new heap entry; a node is settled the first
 //! time it is popped and later entries for it are skipped. A settled node's
 //! label and predecessor are final, so predecessor chains never change.
-//! [`Method::Dijkstra`](super::Method::Dijkstra) searches from both ends at
-//! once; the one-sided search (`search_leg::<false, false>`) is its twin in the
-//! tests.
+//! [`Method::Dijkstra`](super::Method::Dijkstra) and
+//! [`Method::AStar`](super::Method::AStar) are guided by landmark bounds
+//! (`landmarks.rs`) on graphs of up to 2^20 nodes; on larger ones Dijkstra
+//! searches from both ends at once. The unguided one-sided search
+//! (`search_leg::<false, false>`) is their twin in the tests.
 
 use super::{astar_coords, CsrGraph, Planner, SearchNode, NONE};
 use crate::geometry::sq_dist;
