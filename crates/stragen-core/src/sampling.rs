@@ -66,22 +66,28 @@ impl RandomOrder {
 /// nearest the previous sample on the eta columns (the first on ties). When
 /// the pool is empty it is refilled and babbling goes on from the last sample.
 ///
-/// The pool keeps each unpresented sample's eta coordinates next to its row
-/// number, so a candidate costs one memory access; removal is swap-remove.
-/// Rows streamed in later ([`MotorBabbling::add_rows`]) join the pool of the
-/// current pass at its end: nothing else indexes the pool, so nothing needs
-/// rebuilding.
+/// The pool keeps each sample's eta coordinates next to its row number, the
+/// unpresented ones first, so a candidate costs one memory access; a drawn
+/// sample is swapped to the end of the unpresented ones (the order
+/// swap-remove leaves). The presented ones stay behind them, so when a pass
+/// ends the pool is put back in row order from its own entries: the data's
+/// eta columns are held once. Rows streamed in later
+/// ([`MotorBabbling::add_rows`]) join the pool of the current pass at the
+/// end of its unpresented rows: nothing else indexes the pool, so nothing
+/// needs rebuilding.
 #[derive(Debug, Clone)]
 pub struct MotorBabbling {
-    /// Eta columns of every sample, row-major (`k` columns).
-    eta: Vec<f64>,
     k: usize,
     n: usize,
     q: usize,
-    /// Unpresented rows, and their eta coordinates in the same order.
+    /// Every row, the `left` unpresented ones first, and their eta
+    /// coordinates in the same order (`k` a row).
     pool: Vec<u32>,
     pool_eta: Vec<f64>,
+    left: usize,
     last: Option<usize>,
+    /// The eta coordinates of the last sample.
+    last_eta: Vec<f64>,
 }
 
 impl MotorBabbling {
@@ -91,12 +97,13 @@ impl MotorBabbling {
         let n = eta.len() / k.max(1);
         MotorBabbling {
             pool: (0..n as u32).collect(),
-            pool_eta: eta.clone(),
-            eta,
+            pool_eta: eta,
+            left: n,
             k,
             n,
             q: q.max(1),
             last: None,
+            last_eta: vec![0.0; k],
         }
     }
 
@@ -139,47 +146,72 @@ impl MotorBabbling {
                 "at most 4294967295 rows in all (Motor Babbling numbers rows in 32 bits)",
             ));
         }
-        self.pool.extend(self.n as u32..n as u32);
-        self.pool_eta.extend_from_slice(eta);
-        self.eta.extend_from_slice(eta);
+        let (left, k) = (self.left, self.k);
+        self.pool.splice(left..left, self.n as u32..n as u32);
+        self.pool_eta
+            .splice(left * k..left * k, eta.iter().copied());
+        self.left += added;
         self.n = n;
         Ok(())
     }
 
     /// The next row.
     pub fn next(&mut self, rng: &mut Rng) -> usize {
-        if self.pool.is_empty() {
-            self.pool.extend(0..self.n as u32);
-            self.pool_eta.extend_from_slice(&self.eta);
+        if self.left == 0 {
+            self.restore_row_order();
+            self.left = self.n;
         }
         let pos = match self.last {
-            None => below(rng, self.pool.len()),
-            Some(prev) => match self.k {
-                1 => self.pick::<1>(prev, rng),
-                2 => self.pick::<2>(prev, rng),
-                3 => self.pick::<3>(prev, rng),
-                4 => self.pick::<4>(prev, rng),
-                _ => self.pick_any(prev, rng),
+            None => below(rng, self.left),
+            Some(_) => match self.k {
+                1 => self.pick::<1>(rng),
+                2 => self.pick::<2>(rng),
+                3 => self.pick::<3>(rng),
+                4 => self.pick::<4>(rng),
+                _ => self.pick_any(rng),
             },
         };
-        let row = self.pool.swap_remove(pos) as usize;
         let k = self.k;
-        let last = self.pool.len();
-        if pos != last {
-            self.pool_eta.copy_within(last * k..last * k + k, pos * k);
-        }
-        self.pool_eta.truncate(last * k);
+        let row = self.pool[pos] as usize;
+        self.last_eta
+            .copy_from_slice(&self.pool_eta[pos * k..pos * k + k]);
+        let end = self.left - 1;
+        self.swap(pos, end);
+        self.left = end;
         self.last = Some(row);
         row
     }
 
-    /// Pool position of the candidate nearest row `prev` (K eta columns).
+    /// Swaps pool entries `a` and `b` with their coordinates.
+    fn swap(&mut self, a: usize, b: usize) {
+        if a != b {
+            let k = self.k;
+            self.pool.swap(a, b);
+            for j in 0..k {
+                self.pool_eta.swap(a * k + j, b * k + j);
+            }
+        }
+    }
+
+    /// Puts every row back at its own position (a pass is over): the pool
+    /// of a new pass, as at the start.
+    fn restore_row_order(&mut self) {
+        for i in 0..self.pool.len() {
+            while self.pool[i] as usize != i {
+                let j = self.pool[i] as usize;
+                self.swap(i, j);
+            }
+        }
+    }
+
+    /// Pool position of the candidate nearest the last sample (K eta
+    /// columns).
     #[inline(always)]
-    fn pick<const K: usize>(&self, prev: usize, rng: &mut Rng) -> usize {
-        let Some(&p) = self.eta[prev * K..].first_chunk::<K>() else {
+    fn pick<const K: usize>(&self, rng: &mut Rng) -> usize {
+        let Some(&p) = self.last_eta.first_chunk::<K>() else {
             return 0;
         };
-        let (pool, _) = self.pool_eta.as_chunks::<K>();
+        let (pool, _) = self.pool_eta[..self.left * K].as_chunks::<K>();
         let mut best = Best::default();
         candidates(self.q, pool.len(), true, rng, |pos| {
             best.offer(pos, crate::geometry::sq_dist(&pool[pos], &p));
@@ -188,11 +220,11 @@ impl MotorBabbling {
     }
 
     /// [`MotorBabbling::pick`] for any number of columns.
-    fn pick_any(&self, prev: usize, rng: &mut Rng) -> usize {
+    fn pick_any(&self, rng: &mut Rng) -> usize {
         let k = self.k;
-        let p = &self.eta[prev * k..prev * k + k];
+        let p = &self.last_eta;
         let mut best = Best::default();
-        candidates(self.q, self.pool.len(), false, rng, |pos| {
+        candidates(self.q, self.left, false, rng, |pos| {
             best.offer(
                 pos,
                 crate::geometry::sq_dist(&self.pool_eta[pos * k..pos * k + k], p),
