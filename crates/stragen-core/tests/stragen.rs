@@ -128,10 +128,11 @@ fn offline_pruning_never_splits_a_component() {
     let data_pts: Vec<f64> = (0..400).map(|_| unit(&mut r)).collect();
     let mut mb = MotorBabbling::new(data_pts.clone(), 2, 5);
     let mut before = net.clone();
+    let eta_of = |row: usize, q: &mut [f64]| q.copy_from_slice(&data_pts[row * 2..row * 2 + 2]);
     let report = prune_offline(
         &mut net,
         &mut mb,
-        &data_pts,
+        eta_of,
         &mut r,
         150,
         0,

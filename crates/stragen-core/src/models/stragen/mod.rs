@@ -15,7 +15,7 @@ use crate::metrics::{babbling_rows_of, History};
 use crate::progress::{check_finite_every, run_chunked};
 use crate::sampling::{rng, MotorBabbling, Rng};
 use crate::{Result, StragenError};
-use prune::{prune_offline_with, PruneReport};
+use prune::{prune_offline, PruneReport};
 use serde_json::{Map, Value};
 
 crate::params! {
@@ -445,7 +445,7 @@ impl Run {
         let eta_of = |row: usize, q: &mut [f64]| setup.learn_row_cols(row, &setup.features, q);
         let (mut net, mut mb, mut rng) =
             (self.trainer.net.clone(), self.mb.clone(), self.rng.clone());
-        let report = prune_offline_with(
+        let report = prune_offline(
             &mut net,
             &mut mb,
             eta_of,

@@ -22,41 +22,14 @@ pub struct PruneReport {
 }
 
 /// Runs the pruning phase for `iterations` Motor-Babbling draws on `net`
-/// (normalised units; `eta_rows` are the data's eta columns, row-major):
-/// nodes that never won are removed first; then every edge that never joined
+/// (normalised units): nodes that never won are removed first; then every edge that never joined
 /// a winner and its second is deleted, in edge-id order, unless that splits
 /// its component; then isolated nodes go. Progress is reported as
-/// `offset + draws` of `grand_total`.
+/// `offset + draws` of `grand_total`. Each drawn row's eta columns are
+/// written by `eta_of(row, out)`: a run reads them from its own rows,
+/// without a copy of every row's.
 #[allow(clippy::too_many_arguments)]
 pub fn prune_offline(
-    net: &mut Network,
-    mb: &mut MotorBabbling,
-    eta_rows: &[f64],
-    rng: &mut Rng,
-    iterations: usize,
-    offset: usize,
-    grand_total: usize,
-    progress: Progress<'_>,
-) -> Result<PruneReport> {
-    let k = net.eta().len();
-    let eta_of = |row: usize, q: &mut [f64]| q.copy_from_slice(&eta_rows[row * k..(row + 1) * k]);
-    prune_offline_with(
-        net,
-        mb,
-        eta_of,
-        rng,
-        iterations,
-        offset,
-        grand_total,
-        progress,
-    )
-}
-
-/// [`prune_offline`] with each drawn row's eta columns written by
-/// `eta_of(row, out)`: a run reads them from its own rows, without a copy
-/// of every row's eta columns.
-#[allow(clippy::too_many_arguments)]
-pub fn prune_offline_with(
     net: &mut Network,
     mb: &mut MotorBabbling,
     mut eta_of: impl FnMut(usize, &mut [f64]),
