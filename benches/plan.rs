@@ -8,6 +8,11 @@
 //! about 4.9, like a trained network. Queries are random pairs of the largest
 //! component; edge costs are Euclidean lengths (A*'s heuristic is valid).
 //!
+//! `plan_thesis_map` plans on the map `benches/bench_plan_python.py` plans on
+//! from Python (STRAGEN, seed 0, 40000 iterations on the two-link cloud)
+//! through the map's planner, as `net.plan` does: the core's own time for
+//! the Python figure to be compared with.
+//!
 //! On a shared machine wall time counts the time other processes hold the
 //! core: `PLAN_BENCH_CLOCK=cpu cargo bench --bench plan` times the per-query
 //! groups in the thread's CPU time instead (Linux; batches stay wall time).
@@ -16,7 +21,12 @@ use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criteri
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::time::Duration;
-use stragen_core::plan::{plan_batch, CsrGraph, Method, Planner};
+use stragen_core::models::stragen::{Stragen, StragenParams};
+use stragen_core::models::Model;
+use stragen_core::plan::{plan_batch, CsrGraph, MapPlanner, Method, Planner, Target};
+
+#[path = "../crates/stragen-core/tests/common/mod.rs"]
+mod common;
 
 const K: usize = 4;
 
@@ -192,6 +202,50 @@ fn per_query(c: &mut Criterion) {
     }
 }
 
+/// Per query on the thesis map, node ids in, through [`MapPlanner`] (the
+/// effector criterion, its default).
+fn thesis_map(c: &mut Criterion) {
+    let mut model = Stragen::new(StragenParams {
+        history_every: 0,
+        ..Default::default()
+    })
+    .unwrap();
+    model
+        .fit(&common::two_link(0), 40_000, &mut |_, _| true)
+        .unwrap();
+    let planner = MapPlanner::new(&model).unwrap();
+    let n = model.network().unwrap().n_nodes();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(0);
+    let pairs: Vec<(Target, Target)> = (0..2000)
+        .map(|_| {
+            (
+                Target::Node(rng.random_range(0..n)),
+                Target::Node(rng.random_range(0..n)),
+            )
+        })
+        .collect();
+    eprintln!("thesis map: {n} nodes");
+    let mut group = c.benchmark_group("plan_thesis_map");
+    group
+        .sample_size(20)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2));
+    for method in [Method::Diffusion, Method::Dijkstra, Method::AStar] {
+        group.bench_function(method.name(), |b| {
+            let mut i = 0;
+            b.iter_custom(|iters| {
+                timed(iters, || {
+                    i = (i + 1) % pairs.len();
+                    let (s, t) = &pairs[i];
+                    let path = planner.plan(s, t, &[], method, "effector", &mut |_, _| true);
+                    black_box(path.unwrap().nodes.len());
+                })
+            })
+        });
+    }
+    group.finish();
+}
+
 fn batch(c: &mut Criterion) {
     let n = 10_000;
     let (g, pairs) = setup(n, 2, 7, 512);
@@ -255,5 +309,5 @@ fn build(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, per_query, batch, build);
+criterion_group!(benches, per_query, thesis_map, batch, build);
 criterion_main!(benches);

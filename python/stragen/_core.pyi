@@ -1,7 +1,7 @@
 """Type stubs of the native module ``stragen._core`` (built from crates/stragen-py)."""
 
 from collections.abc import Callable, Sequence
-from typing import Any, Literal, TypeAlias, TypedDict, final, overload
+from typing import Any, Literal, TypeAlias, TypedDict, TypeVar, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -27,6 +27,7 @@ __all__ = [
 __version__: str
 
 _Groups: TypeAlias = list[tuple[str, list[int]]]
+_P = TypeVar("_P")  # stragen.plan.Path
 _Target: TypeAlias = int | list[float] | npt.NDArray[np.float64] | dict[str, list[float]]
 
 # <generated stub="stragen"> parameters from the core's schema: python -m stragen._codegen
@@ -267,19 +268,21 @@ class Model:
     ) -> tuple[float, float]: ...
     def plan(
         self,
+        parts: tuple[type[_P], dict[str, list[int]], list[float | None]],
         start: _Target,
         goal: _Target,
-        via: list[_Target] = ...,
+        via: Sequence[_Target] | None = None,
         method: str | None = None,
         criterion: str | None = None,
-    ) -> dict[str, Any]: ...
+    ) -> _P: ...
     def plan_many(
         self,
+        parts: tuple[type[_P], dict[str, list[int]], list[float | None]],
         starts: list[_Target],
         goals: list[_Target],
         method: str | None = None,
         criterion: str | None = None,
-    ) -> list[dict[str, Any] | BaseException]: ...
+    ) -> list[_P | BaseException]: ...
     def edge_costs(self, criterion: str | None = None) -> npt.NDArray[np.float64]: ...
     def set_node_columns(self, cols: Sequence[int], values: npt.NDArray[np.float64]) -> None: ...
     def resolve(self, target_obj: _Target) -> int: ...

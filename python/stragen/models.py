@@ -10,7 +10,7 @@ import json
 import os
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -18,10 +18,7 @@ from stragen import _core, checks
 from stragen.datasets.training import as_training_data
 from stragen.exceptions import FileFormatError, InvalidParameterError
 from stragen.files import write_atomic
-from stragen.plan import make_path
-
-if TYPE_CHECKING:
-    from stragen.plan import Path
+from stragen.plan import Path as PlannedPath
 
 __all__ = ["GNG", "GWR", "SOM", "NeuralGas", "Stragen", "load", "as_training_data"]
 
@@ -52,9 +49,10 @@ class _Network:
     _model: Any
     _kind: str
     _name = "network"
-    #: The map's groups and column periods for the paths it plans, looked up
-    #: once per training (``None``: not yet since the last ``fit``).
-    _path_layout: tuple[dict[str, list[int]], list[float | None]] | None = None
+    #: What the paths it plans take from the map: ``(Path, groups, column
+    #: periods)``, looked up once per training (``None``: not yet since the
+    #: last ``fit``).
+    _path_parts: tuple[type, dict[str, list[int]], list[float | None]] | None = None
 
     def fit(
         self,
@@ -139,7 +137,7 @@ class _Network:
         units = getattr(data, "column_units", None)
         periods = getattr(data, "column_periods", None)
         callback, close = _progress_callback(progress, f"{self._name} {method}")
-        self._path_layout = None
+        self._path_parts = None
         try:
             getattr(self._model, method)(array, pairs, t, callback, units, periods)
         finally:
@@ -251,7 +249,7 @@ class _Network:
         *,
         method: str | None = None,
         criterion: str | None = None,
-    ) -> "Path":
+    ) -> PlannedPath:
         """Plan a trajectory over the trained map.
 
         Parameters
@@ -285,15 +283,17 @@ class _Network:
             When start and goal (or two consecutive stops) lie in different
             components of the map.
         """
-        raw = self._model.plan(start, goal, list(via), method, criterion)
-        return make_path(raw, *self._layout_for_paths())
+        # A list or tuple goes to the core as it is (each copy cost 50 ns).
+        stops = (via if type(via) in (list, tuple) else list(via)) or None
+        return self._model.plan(self._path_parts or self._parts_of_paths(), start, goal, stops, method, criterion)
 
-    def _layout_for_paths(self) -> tuple[dict[str, list[int]], list[float | None]]:
-        """The groups and column periods every path of this map carries
-        (shared by its paths: looking them up was a third of a path's cost)."""
-        if self._path_layout is None:
-            self._path_layout = (self.groups, self.column_periods)
-        return self._path_layout
+    def _parts_of_paths(self) -> tuple[type, dict[str, list[int]], list[float | None]]:
+        """What every path of this map takes from it, for the core to build
+        :class:`stragen.plan.Path` objects with: the class, the groups and the
+        column periods (looking them up per path was a third of its cost)."""
+        if self._path_parts is None:
+            self._path_parts = (PlannedPath, self.groups, self.column_periods)
+        return self._path_parts
 
     def nearest_node(self, target: Any) -> int:
         """The node a target resolves to (a state, ``{group: values}`` or id)."""

@@ -278,28 +278,6 @@ def _densify(q: np.ndarray, step: float, kind: str) -> tuple[np.ndarray, np.ndar
     return np.vstack([inner, q[-1:]]), node_rows
 
 
-def make_path(raw: dict[str, Any], groups: dict[str, list[int]], periods: list[float | None]) -> Path:
-    """A :class:`Path` from the core's result dict (which names the method
-    and criterion the core used), with the map's ``groups`` and column
-    ``periods`` (what ``net._layout_for_paths()`` keeps since its last
-    training: looking them up per path was a third of the cost)."""
-    # The fields set directly: the frozen dataclass's __init__ sets each
-    # through object.__setattr__, which cost 1 us of a 8 us plan (Path has
-    # no __post_init__ to skip).
-    path = object.__new__(Path)
-    path.__dict__.update(
-        nodes=np.asarray(raw["nodes"], dtype=np.int64),
-        states=raw["states"],
-        length=float(raw["length"]),
-        method=raw["method"],
-        criterion=raw["criterion"],
-        energies=raw["energies"],
-        groups=groups,
-        periods=periods,
-    )
-    return path
-
-
 def plan_many(
     net: Any,
     starts: Any,
@@ -322,14 +300,10 @@ def plan_many(
     if errors not in ("raise", "none"):
         raise InvalidParameterError(f"invalid parameter errors = {errors!r}: 'raise' or 'none'")
     # A 2-D array of states or any sequence of targets: one target per item.
-    results = net._model.plan_many(list(starts), list(goals), method, criterion)
-    groups, periods = net._layout_for_paths()
-    out: list[Path | None] = []
+    results = net._model.plan_many(net._parts_of_paths(), list(starts), list(goals), method, criterion)
     for k, r in enumerate(results):
         if isinstance(r, BaseException):
             if errors == "raise":
                 raise type(r)(f"pair {k}: {r}") from None
-            out.append(None)
-        else:
-            out.append(make_path(r, groups, periods))
-    return out
+            results[k] = None
+    return results

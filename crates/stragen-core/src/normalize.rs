@@ -75,7 +75,14 @@ impl MinMax {
     /// Maps one normalised value of column `c` back to raw units.
     #[inline]
     pub fn inverse_value(&self, c: usize, x: f64) -> f64 {
-        x * self.span[c] + self.lo[c]
+        raw_value(x, self.lo[c], self.span[c])
+    }
+
+    /// Maps one normalised row back to raw units, column by column.
+    pub fn inverse_row<'a>(&'a self, row: &'a [f64]) -> impl Iterator<Item = f64> + 'a {
+        row.iter()
+            .zip(self.lo.iter().zip(&self.span))
+            .map(|(&x, (&lo, &span))| raw_value(x, lo, span))
     }
 
     /// Maps normalised row-major `data` back to raw units.
@@ -86,6 +93,12 @@ impl MinMax {
             .map(|(i, &x)| self.inverse_value(i % dim, x))
             .collect()
     }
+}
+
+/// A normalised value in raw units: the one expression of the inverse map.
+#[inline]
+fn raw_value(x: f64, lo: f64, span: f64) -> f64 {
+    x * span + lo
 }
 
 #[cfg(test)]

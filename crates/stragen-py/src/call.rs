@@ -1,5 +1,6 @@
 //! The one way long core work is called: the GIL released, Ctrl-C and the
-//! user's progress callback honoured between chunks, errors mapped.
+//! user's progress callback honoured between chunks, errors mapped; and the
+//! way short work is, the GIL held.
 
 use crate::errors::to_py;
 use pyo3::prelude::*;
@@ -35,6 +36,30 @@ where
         };
         work(&mut report)
     });
+    outcome(result, pending)
+}
+
+/// Runs `work` holding the GIL, checking for Ctrl-C wherever `work`
+/// reports: for work shorter than releasing and re-taking the GIL (a plan
+/// on a small map costs a few microseconds, and the release 0.4 of them).
+pub fn short_call<T, F>(py: Python<'_>, work: F) -> PyResult<T>
+where
+    F: FnOnce(&mut dyn FnMut(usize, usize) -> bool) -> Result<T>,
+{
+    let mut pending: Option<PyErr> = None;
+    let result = work(&mut |_, _| match py.check_signals() {
+        Ok(()) => true,
+        Err(e) => {
+            pending = Some(e);
+            false
+        }
+    });
+    outcome(result, pending)
+}
+
+/// The call's value, the Python error raised while it reported, or the
+/// core's error mapped.
+fn outcome<T>(result: Result<T>, pending: Option<PyErr>) -> PyResult<T> {
     match (result, pending) {
         (_, Some(e)) => Err(e),
         (Ok(v), None) => Ok(v),

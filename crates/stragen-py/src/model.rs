@@ -1,12 +1,12 @@
 //! The native model class: one Python type over the core's `Model` trait.
 
 use crate::arrays::{copy_rows, matrix, pairs};
-use crate::call::long_call;
+use crate::call::{long_call, short_call};
 use crate::errors::{busy, to_py};
-use crate::plan::{path_dict, target};
+use crate::plan::{path_object, target, PathParts};
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyString};
 use std::sync::{Arc, Mutex, OnceLock, RwLock};
 use stragen_core::geometry::{Column, Topology};
 use stragen_core::layout::{Group, Layout};
@@ -18,6 +18,19 @@ use stragen_core::StragenError;
 /// A planning method by name; `None` is the core's default.
 fn parse_method(name: Option<&str>) -> PyResult<Method> {
     name.map_or(Ok(Method::default()), |m| m.parse().map_err(to_py))
+}
+
+/// Maps of up to this many nodes plan holding the GIL: a search over them
+/// takes microseconds (docs/design.md, "Long work").
+const HELD_PLAN_NODES: usize = 2048;
+
+/// The criterion a plan was asked for, or the planner's default.
+fn criterion_or_default<'py>(
+    py: Python<'py>,
+    criterion: Option<Bound<'py, PyString>>,
+    planner: &MapPlanner,
+) -> Bound<'py, PyString> {
+    criterion.unwrap_or_else(|| PyString::new(py, planner.default_criterion()))
 }
 
 /// A non-negative integer argument, refused with a ValueError naming it.
@@ -545,41 +558,59 @@ impl PyModel {
     /// Plans from `start` to `goal` through `via` (thesis 6.2.3, 6.3.2).
     /// Targets are node ids, full states, or `{group: values}` dicts;
     /// `method` and `criterion` default to the core's choice (`None`).
-    /// Returns a dict: `nodes` (int64), `length`, `energies` (diffusion only).
-    #[pyo3(signature = (start, goal, via=Vec::new(), method=None, criterion=None))]
+    /// `parts` is `(Path, groups, periods)`: the Python class of the
+    /// result and what it takes from the map ([`path_object`]).
+    #[pyo3(signature = (parts, start, goal, via=None, method=None, criterion=None))]
+    #[allow(clippy::too_many_arguments)]
     fn plan<'py>(
         &self,
         py: Python<'py>,
+        parts: PathParts<'py>,
         start: &Bound<'py, PyAny>,
         goal: &Bound<'py, PyAny>,
-        via: Vec<Bound<'py, PyAny>>,
+        via: Option<Vec<Bound<'py, PyAny>>>,
         method: Option<&str>,
-        criterion: Option<String>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+        criterion: Option<Bound<'py, PyString>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let _running = self.start_plan();
         let method = parse_method(method)?;
         let (start, goal) = (target(start)?, target(goal)?);
-        let via = via.iter().map(target).collect::<PyResult<Vec<_>>>()?;
+        let via = via
+            .unwrap_or_default()
+            .iter()
+            .map(target)
+            .collect::<PyResult<Vec<_>>>()?;
         let snap = self.snapshot();
         let planner = snap.planner()?;
-        let criterion = criterion.unwrap_or_else(|| planner.default_criterion().to_string());
-        let path = long_call(py, None, |report| {
-            planner.plan(&start, &goal, &via, method, &criterion, report)
-        })?;
-        path_dict(py, snap.model.as_ref(), path, method, &criterion)
+        let criterion = criterion_or_default(py, criterion, &planner);
+        let name = criterion.to_str()?;
+        let search = |report: &mut dyn FnMut(usize, usize) -> bool| {
+            planner.plan(&start, &goal, &via, method, name, report)
+        };
+        let small = snap
+            .model
+            .network()
+            .is_none_or(|net| net.n_nodes() <= HELD_PLAN_NODES);
+        let path = if small {
+            short_call(py, search)
+        } else {
+            long_call(py, None, search)
+        }?;
+        path_object(py, &parts, snap.model.as_ref(), path, method, &criterion)
     }
 
     /// Plans every `(starts[i], goals[i])` pair in parallel (the GIL is
-    /// released). Returns one item a pair: a dict as `plan` gives, or the
+    /// released). Returns one item a pair: a path as `plan` gives, or the
     /// exception (a `stragen.exceptions` instance) that pair raised.
-    #[pyo3(signature = (starts, goals, method=None, criterion=None))]
+    #[pyo3(signature = (parts, starts, goals, method=None, criterion=None))]
     fn plan_many<'py>(
         &self,
         py: Python<'py>,
+        parts: PathParts<'py>,
         starts: Vec<Bound<'py, PyAny>>,
         goals: Vec<Bound<'py, PyAny>>,
         method: Option<&str>,
-        criterion: Option<String>,
+        criterion: Option<Bound<'py, PyString>>,
     ) -> PyResult<Vec<Py<PyAny>>> {
         if starts.len() != goals.len() {
             return Err(to_py(StragenError::Shape {
@@ -597,19 +628,21 @@ impl PyModel {
             .collect::<PyResult<Vec<_>>>()?;
         let snap = self.snapshot();
         let planner = snap.planner()?;
-        let criterion = criterion.unwrap_or_else(|| planner.default_criterion().to_string());
+        let criterion = criterion_or_default(py, criterion, &planner);
+        let name = criterion.to_str()?;
         let batch = long_call(py, None, |report| {
-            planner.plan_many(&pairs, method, &criterion, report)
+            planner.plan_many(&pairs, method, name, report)
         })?;
         batch
             .results
             .into_iter()
             .map(|r| match r {
-                Ok(path) => Ok(
-                    path_dict(py, snap.model.as_ref(), path, method, &criterion)?
-                        .into_any()
-                        .unbind(),
-                ),
+                Ok(path) => {
+                    Ok(
+                        path_object(py, &parts, snap.model.as_ref(), path, method, &criterion)?
+                            .unbind(),
+                    )
+                }
                 Err(e) => Ok(to_py(e).into_value(py).into_any()),
             })
             .collect()
