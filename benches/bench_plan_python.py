@@ -41,7 +41,7 @@ def main():
     for method in ("diffusion", "dijkstra", "astar"):
         loop = best(lambda: [net.plan(s, g, method=method) for s, g in zip(starts, goals)])
         many = best(lambda: stragen.plan_many(net, starts, goals, method=method, errors="none"))
-        raw = best(lambda: net._model.plan_many(net._parts_of_paths(), starts, goals, method, None))
+        raw = best(lambda: net._model.plan_batch(starts, goals, method, None))
         us = 1e6 / count
         print(f"| {method} | {loop * us:.1f} µs | {many * us:.1f} µs | {loop / many:.2f}x | {raw * us:.1f} µs |")
 

@@ -172,8 +172,9 @@ def test_plan_many_raises_each_pairs_own_error(cloud):
         stragen.plan_many(net, [a, a], [a, b])
     out = stragen.plan_many(net, [a, a], [a, b], errors="none")
     assert out[0] is not None and out[1] is None
-    raw = net._model.plan_many(net._parts_of_paths(), [a, a], [a, b])
-    assert isinstance(raw[1], UnreachableError) and isinstance(raw[0], stragen.Path)
+    assert np.isnan(out.lengths[1]) and isinstance(out.failures[1], UnreachableError)
+    raw = net._model.plan_batch([a, a], [a, b])
+    assert [k for k, _ in raw["failures"]] == [1] and list(raw["offsets"]) == [0, 1, 1]
 
 
 def test_astar_with_hops_fails_the_call_with_a_parameter_error(net):

@@ -167,6 +167,43 @@ def test_plan_many_equals_serial(two_link_net):
         assert np.array_equal(p.nodes, q.nodes) and p.length == q.length
 
 
+@pytest.mark.parametrize("method", ["diffusion", "astar"])
+def test_a_path_batch_holds_the_serial_paths_end_to_end(method):
+    """Each pair of a PathBatch is the Path net.plan gives, field by field
+    (energies for diffusion), and the flat arrays are those paths laid end
+    to end; a failed pair is None, with a NaN length and its own error."""
+    rng = np.random.default_rng(3)
+    blobs = np.vstack([rng.normal(0, 0.05, (300, 2)), rng.normal(50, 0.05, (300, 2))])
+    net = stragen.GNG(seed=0).fit(blobs, 5000, groups={"effector": [0, 1]})
+    comps = list(nx.connected_components(graph_of(net)))
+    big = sorted(max(comps, key=len))
+    starts = [int(x) for x in rng.choice(big, 20)] + [min(comps[0])]
+    goals = [int(x) for x in rng.choice(big, 20)] + [min(comps[1])]
+    batch = stragen.plan_many(net, starts, goals, method=method, errors="none")
+    assert isinstance(batch, stragen.PathBatch) and len(batch) == 21
+    fields = [f.name for f in dataclasses.fields(stragen.Path)]
+    serial = [net.plan(s, g, method=method) for s, g in zip(starts[:-1], goals[:-1])]
+    for k, q in enumerate(serial):
+        p = batch[k]
+        assert set(vars(p)) == set(fields)
+        for name in fields:
+            a, b = getattr(p, name), getattr(q, name)
+            assert np.array_equal(a, b) if isinstance(b, np.ndarray) else a == b, name
+        assert p.nodes.dtype == np.int64 and isinstance(p.length, float)
+    assert np.array_equal(batch.nodes, np.concatenate([q.nodes for q in serial]))
+    assert np.array_equal(batch.states, np.vstack([q.states for q in serial]))
+    assert np.array_equal(np.diff(batch.offsets), [len(q) for q in serial] + [0])
+    assert (batch.energies is None) == (method != "diffusion")
+    assert batch[-1] is None and batch[20] is None and np.isnan(batch.lengths[-1])
+    assert list(batch.failures) == [20] and isinstance(batch.failures[20], UnreachableError)
+    assert batch.found.tolist() == [True] * 20 + [False]
+    assert [p.length for p in batch[18:20]] == [q.length for q in serial[18:20]]
+    assert np.array_equal(batch[np.int64(3)].nodes, serial[3].nodes)
+    with pytest.raises(IndexError, match="pair 21 out of range for a batch of 21"):
+        batch[21]
+    assert "21 pairs, 20 found" in repr(batch)
+
+
 def test_concurrent_plans_from_threads(two_link_net):
     ds, net = two_link_net
     pairs = [(int(a), int(b)) for a, b in np.random.default_rng(5).integers(0, net.n_nodes, (40, 2))]

@@ -8,7 +8,7 @@ from stragen._core import __version__
 from stragen.datasets import Dataset
 from stragen.exceptions import StragenError
 from stragen.models import CHL, GCS, GNG, GWR, SOM, TRN, NeuralGas, Stragen, load
-from stragen.plan import Path, plan_many
+from stragen.plan import Path, PathBatch, plan_many
 
 __all__ = [
     "__version__",
@@ -20,6 +20,7 @@ __all__ = [
     "plan",
     "plan_many",
     "Path",
+    "PathBatch",
     "robots",
     "timing",
     "Dataset",

@@ -1,6 +1,7 @@
 """Trajectories over a trained map: :class:`Path` (the planned nodes and
 states), :class:`Trajectory` (a densified joint-space trajectory a controller
-can follow) and :func:`plan_many`.
+can follow) and :func:`plan_many` (its :class:`PathBatch` in
+``path_batch.py``).
 
 Planning itself runs in the Rust core (energy diffusion, Dijkstra, A*, BFS);
 this module turns its node lists into states and joint trajectories in numpy.
@@ -15,8 +16,9 @@ from typing import Any
 import numpy as np
 
 from stragen.exceptions import InvalidParameterError, UnknownGroupError
+from stragen.path_batch import PathBatch
 
-__all__ = ["Path", "Trajectory", "plan_many", "METHODS"]
+__all__ = ["Path", "PathBatch", "Trajectory", "plan_many", "METHODS"]
 
 #: Planning methods: energy diffusion (thesis 6.2.3, fewest hops), Dijkstra
 #: (6.3.2, least cost), A* (least cost, group criteria only), BFS (fewest hops).
@@ -286,24 +288,25 @@ def plan_many(
     method: str | None = None,
     criterion: str | None = None,
     errors: str = "raise",
-) -> list[Path | None]:
+) -> PathBatch:
     """Plan many start/goal pairs at once, in parallel (the GIL is released).
 
     ``starts`` and ``goals`` are ``(n, D)`` arrays of states or lists of
-    targets (node ids, states, ``{group: values}`` dicts). With
+    targets (node ids, states, ``{group: values}`` dicts). Returns a
+    :class:`~stragen.path_batch.PathBatch`: a sequence of one
+    :class:`Path` a pair, held as flat arrays (``nodes``, ``offsets``,
+    ``lengths``, ``states``) and made into a ``Path`` when indexed. With
     ``errors="none"`` a failed pair (e.g. start and goal in different
-    components) gives ``None``; with ``"raise"`` (default) the first failed
-    pair raises its own error (``UnreachableError``, ``UnknownNodeError``,
-    ...), its message prefixed with the pair's index. ``method`` and
-    ``criterion`` as in :meth:`plan`.
+    components) gives ``None`` (its length NaN, its error in ``failures``);
+    with ``"raise"`` (default) the first failed pair raises its own error
+    (``UnreachableError``, ``UnknownNodeError``, ...), its message prefixed
+    with the pair's index. ``method`` and ``criterion`` as in :meth:`plan`.
     """
     if errors not in ("raise", "none"):
         raise InvalidParameterError(f"invalid parameter errors = {errors!r}: 'raise' or 'none'")
     # A 2-D array of states or any sequence of targets: one target per item.
-    results = net._model.plan_many(net._parts_of_paths(), list(starts), list(goals), method, criterion)
-    for k, r in enumerate(results):
-        if isinstance(r, BaseException):
-            if errors == "raise":
-                raise type(r)(f"pair {k}: {r}") from None
-            results[k] = None
-    return results
+    raw = net._model.plan_batch(list(starts), list(goals), method, criterion)
+    if raw["failures"] and errors == "raise":
+        k, error = raw["failures"][0]
+        raise type(error)(f"pair {k}: {error}") from None
+    return PathBatch(raw, net._parts_of_paths())

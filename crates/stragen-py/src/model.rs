@@ -3,7 +3,7 @@
 use crate::arrays::{copy_rows, matrix, pairs};
 use crate::call::{long_call, short_call};
 use crate::errors::{busy, to_py};
-use crate::plan::{path_object, target, PathParts};
+use crate::plan::{path_object, target, FlatPaths, PathParts};
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -600,18 +600,17 @@ impl PyModel {
     }
 
     /// Plans every `(starts[i], goals[i])` pair in parallel (the GIL is
-    /// released). Returns one item a pair: a path as `plan` gives, or the
-    /// exception (a `stragen.exceptions` instance) that pair raised.
-    #[pyo3(signature = (parts, starts, goals, method=None, criterion=None))]
-    fn plan_many<'py>(
+    /// released). Returns the paths laid end to end ([`FlatPaths`]), with
+    /// each failed pair's exception (a `stragen.exceptions` instance).
+    #[pyo3(signature = (starts, goals, method=None, criterion=None))]
+    fn plan_batch<'py>(
         &self,
         py: Python<'py>,
-        parts: PathParts<'py>,
         starts: Vec<Bound<'py, PyAny>>,
         goals: Vec<Bound<'py, PyAny>>,
         method: Option<&str>,
         criterion: Option<Bound<'py, PyString>>,
-    ) -> PyResult<Vec<Py<PyAny>>> {
+    ) -> PyResult<Bound<'py, PyDict>> {
         if starts.len() != goals.len() {
             return Err(to_py(StragenError::Shape {
                 what: "goals".into(),
@@ -630,22 +629,15 @@ impl PyModel {
         let planner = snap.planner()?;
         let criterion = criterion_or_default(py, criterion, &planner);
         let name = criterion.to_str()?;
-        let batch = long_call(py, None, |report| {
-            planner.plan_many(&pairs, method, name, report)
+        let model = snap.model.as_ref();
+        let flat = long_call(py, None, |report| {
+            let batch = planner.plan_many(&pairs, method, name, report)?;
+            Ok(FlatPaths::new(model, batch, method))
         })?;
-        batch
-            .results
-            .into_iter()
-            .map(|r| match r {
-                Ok(path) => {
-                    Ok(
-                        path_object(py, &parts, snap.model.as_ref(), path, method, &criterion)?
-                            .unbind(),
-                    )
-                }
-                Err(e) => Ok(to_py(e).into_value(py).into_any()),
-            })
-            .collect()
+        let out = flat.into_dict(py)?;
+        out.set_item("method", method.name())?;
+        out.set_item("criterion", criterion)?;
+        Ok(out)
     }
 
     /// The cost of every edge (in `edges` order) under `criterion`: a group

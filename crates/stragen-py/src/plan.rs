@@ -2,14 +2,14 @@
 
 use crate::arrays::numpy_kind;
 use crate::errors::to_py;
-use numpy::ndarray::ArrayView2;
-use numpy::{PyArray1, PyArray2};
+use numpy::ndarray::{Array2, ArrayView2};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use stragen_core::models::Model;
-use stragen_core::plan::{Method, Path, Target};
+use stragen_core::plan::{Method, Path, PlanBatch, Target};
 use stragen_core::StragenError;
 
 /// A plan target from a Python object: a node id (a Python or numpy
@@ -126,25 +126,11 @@ pub fn path_object<'py>(
     // Arrays copied into numpy's own memory: one object each, where a moved
     // Rust buffer needs a second one to own it.
     fields.set_item(intern!(py, "nodes"), PyArray1::from_slice(py, &nodes))?;
-    // The path's states in raw units, node by node (as `Model::nodes_raw`
-    // computes them, without converting the whole map).
-    let (states, dim) = match (model.network(), model.scale()) {
-        (Some(net), Some(scale)) => {
-            let mut s = Vec::with_capacity(path.nodes.len() * net.dim());
-            for &n in &path.nodes {
-                s.extend(scale.inverse_row(net.weights(n)));
-            }
-            (s, net.dim())
-        }
-        _ => (Vec::new(), 0),
-    };
-    let rows = states.len().checked_div(dim).unwrap_or(0);
-    let view = ArrayView2::from_shape((rows, dim), &states).map_err(|e| {
-        PyValueError::new_err(format!(
-            "path states of {} values in rows of {dim}: {e}",
-            states.len()
-        ))
-    })?;
+    let dim = state_dim(model);
+    let mut states = Vec::with_capacity(path.nodes.len() * dim);
+    push_states(model, &path.nodes, &mut states);
+    let view = ArrayView2::from_shape((path.nodes.len(), dim), &states)
+        .map_err(|e| PyValueError::new_err(format!("path states: {e}")))?;
     fields.set_item(intern!(py, "states"), PyArray2::from_array(py, &view))?;
     fields.set_item(intern!(py, "length"), path.length)?;
     fields.set_item(intern!(py, "method"), method_name(py, method))?;
@@ -159,6 +145,106 @@ pub fn path_object<'py>(
     fields.set_item(intern!(py, "groups"), &parts.groups)?;
     fields.set_item(intern!(py, "periods"), &parts.periods)?;
     Ok(out)
+}
+
+/// Columns of a state of the map (0 before training).
+fn state_dim(model: &dyn Model) -> usize {
+    model.network().map_or(0, |net| net.dim())
+}
+
+/// Appends the states of `nodes` in raw units, node by node (as
+/// `Model::nodes_raw` computes them, without converting the whole map).
+fn push_states(model: &dyn Model, nodes: &[usize], out: &mut Vec<f64>) {
+    if let (Some(net), Some(scale)) = (model.network(), model.scale()) {
+        for &n in nodes {
+            out.extend(scale.inverse_row(net.weights(n)));
+        }
+    }
+}
+
+/// The paths of a batch laid end to end, in raw units: what
+/// `stragen.plan.PathBatch` holds. Pair `k`'s nodes are
+/// `nodes[offsets[k]..offsets[k + 1]]` (none for a failed pair), and so
+/// are its rows of `states` and, for diffusion, of `energies`.
+pub struct FlatPaths {
+    /// Every path's nodes, one path after the other.
+    pub nodes: Vec<i64>,
+    /// Where each pair's nodes start, and one past the last.
+    pub offsets: Vec<i64>,
+    /// Each pair's length (NaN for a failed pair).
+    pub lengths: Vec<f64>,
+    /// The nodes' states, row-major, `dim` columns.
+    pub states: Vec<f64>,
+    /// Columns of `states`.
+    pub dim: usize,
+    /// The nodes' diffusion energies (normalised per sweep); `None` for the
+    /// other methods.
+    pub energies: Option<Vec<f64>>,
+    /// The failed pairs, by index, with their errors.
+    pub failures: Vec<(usize, StragenError)>,
+}
+
+impl FlatPaths {
+    /// Lays out a batch's results (no Python involved: callable with the
+    /// GIL released).
+    pub fn new(model: &dyn Model, batch: PlanBatch, method: Method) -> FlatPaths {
+        let dim = state_dim(model);
+        let total: usize = batch
+            .results
+            .iter()
+            .map(|r| r.as_ref().map_or(0, |p| p.nodes.len()))
+            .sum();
+        let mut flat = FlatPaths {
+            nodes: Vec::with_capacity(total),
+            offsets: Vec::with_capacity(batch.len() + 1),
+            lengths: Vec::with_capacity(batch.len()),
+            states: Vec::with_capacity(total * dim),
+            dim,
+            energies: (method == Method::Diffusion).then(|| Vec::with_capacity(total)),
+            failures: Vec::new(),
+        };
+        flat.offsets.push(0);
+        for (k, result) in batch.results.into_iter().enumerate() {
+            match result {
+                Ok(path) => {
+                    flat.nodes.extend(path.nodes.iter().map(|&n| n as i64));
+                    push_states(model, &path.nodes, &mut flat.states);
+                    if let (Some(out), Some(t)) = (&mut flat.energies, &path.diffusion) {
+                        out.extend_from_slice(&t.energies);
+                    }
+                    flat.lengths.push(path.length);
+                }
+                Err(e) => {
+                    flat.failures.push((k, e));
+                    flat.lengths.push(f64::NAN);
+                }
+            }
+            flat.offsets.push(flat.nodes.len() as i64);
+        }
+        flat
+    }
+
+    /// The batch as a dict of numpy arrays (`nodes`, `offsets`, `lengths`,
+    /// `states`, `energies` or `None`) and `failures`, a list of
+    /// `(index, exception)`.
+    pub fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+        let out = PyDict::new(py);
+        let rows = self.nodes.len();
+        out.set_item("nodes", self.nodes.into_pyarray(py))?;
+        out.set_item("offsets", self.offsets.into_pyarray(py))?;
+        out.set_item("lengths", self.lengths.into_pyarray(py))?;
+        let states = Array2::from_shape_vec((rows, self.dim), self.states)
+            .map_err(|e| PyValueError::new_err(format!("path states: {e}")))?;
+        out.set_item("states", states.into_pyarray(py))?;
+        out.set_item("energies", self.energies.map(|e| e.into_pyarray(py)))?;
+        let failures = self
+            .failures
+            .into_iter()
+            .map(|(k, e)| (k, to_py(e).into_value(py)))
+            .collect::<Vec<_>>();
+        out.set_item("failures", failures)?;
+        Ok(out)
+    }
 }
 
 /// The method's name as an interned Python string.
