@@ -204,6 +204,65 @@ impl MotorBabbling {
         }
     }
 
+    /// Where the sampler stands, to come back to with
+    /// [`MotorBabbling::restore`]: the pool's order and the pass (4 bytes a
+    /// row, where a clone copies the eta columns as well). The off-line
+    /// pruning draws from the run's own sampler between the two.
+    pub fn mark(&self) -> BabblingMark {
+        BabblingMark {
+            pool: self.pool.clone(),
+            left: self.left,
+            last: self.last,
+            last_eta: self.last_eta.clone(),
+        }
+    }
+
+    /// Puts the sampler back where [`MotorBabbling::mark`] found it: the
+    /// draws after it are the draws of a clone made then. The pool is
+    /// reordered in place (rows added since the mark are refused: the
+    /// sampler is then left as it is).
+    ///
+    /// # Errors
+    /// [`StragenError::InvalidParameter`] when the mark holds another
+    /// number of rows.
+    pub fn restore(&mut self, mark: BabblingMark) -> Result<()> {
+        if mark.pool.len() != self.n {
+            return Err(StragenError::param(
+                "mark",
+                format!("{} rows", mark.pool.len()),
+                &format!("a mark of this sampler's {} rows", self.n),
+            ));
+        }
+        // Row r at position r, then each position i takes row mark.pool[i],
+        // cycle by cycle.
+        self.restore_row_order();
+        let k = self.k;
+        let mut placed = vec![false; self.n];
+        let mut held = vec![0.0; k];
+        for start in 0..self.n {
+            if placed[start] {
+                continue;
+            }
+            held.copy_from_slice(&self.pool_eta[start * k..start * k + k]);
+            let mut i = start;
+            loop {
+                placed[i] = true;
+                let from = mark.pool[i] as usize;
+                if from == start {
+                    self.pool_eta[i * k..i * k + k].copy_from_slice(&held);
+                    break;
+                }
+                self.pool_eta.copy_within(from * k..from * k + k, i * k);
+                i = from;
+            }
+        }
+        self.pool = mark.pool;
+        self.left = mark.left;
+        self.last = mark.last;
+        self.last_eta = mark.last_eta;
+        Ok(())
+    }
+
     /// Puts every row back at its own position (a pass is over): the pool
     /// of a new pass, as at the start.
     fn restore_row_order(&mut self) {
@@ -256,6 +315,15 @@ impl MotorBabbling {
         });
         best.pos
     }
+}
+
+/// Where a [`MotorBabbling`] stood ([`MotorBabbling::mark`]).
+#[derive(Debug, Clone)]
+pub struct BabblingMark {
+    pool: Vec<u32>,
+    left: usize,
+    last: Option<usize>,
+    last_eta: Vec<f64>,
 }
 
 /// The nearest candidate so far, the first on ties.
@@ -493,9 +561,43 @@ mod tests {
             scalar.vectors = false;
             let (mut a, mut b) = (rng(8), rng(8));
             for draw in 0..1600 {
-                assert_eq!(vectors.next(&mut a), scalar.next(&mut b), "q {q}, draw {draw}");
+                assert_eq!(
+                    vectors.next(&mut a),
+                    scalar.next(&mut b),
+                    "q {q}, draw {draw}"
+                );
             }
         }
+    }
+
+    /// Draws after a restore are the draws of a clone made at the mark,
+    /// across the end of a pass in between and after it.
+    #[test]
+    fn a_restored_sampler_draws_what_a_clone_from_the_mark_draws() {
+        let eta: Vec<f64> = (0..3 * 120).map(|i| ((i * 7919) % 97) as f64).collect();
+        for (before, between) in [(0, 50), (30, 200), (119, 1), (60, 360)] {
+            let mut mb = MotorBabbling::new(eta.clone(), 3, 9);
+            let mut r = rng(11);
+            for _ in 0..before {
+                mb.next(&mut r);
+            }
+            let (mut clone, mark, mut r_clone) = (mb.clone(), mb.mark(), r.clone());
+            for _ in 0..between {
+                mb.next(&mut r);
+            }
+            mb.restore(mark).unwrap();
+            r = r_clone.clone();
+            for draw in 0..400 {
+                assert_eq!(
+                    mb.next(&mut r),
+                    clone.next(&mut r_clone),
+                    "{before}+{between}, draw {draw}"
+                );
+            }
+        }
+        let mut other = MotorBabbling::new(eta[..30].to_vec(), 3, 9);
+        let mark = MotorBabbling::new(eta, 3, 9).mark();
+        assert!(other.restore(mark).is_err());
     }
 
     #[test]

@@ -180,7 +180,7 @@ impl Stragen {
         let mut run = Run::start(&self.params, data, t_max, brute_force)?;
         let grand_total = t_max.saturating_add(self.prune_iterations(t_max));
         run.train_for(t_max, grand_total, progress)?;
-        let (state, prune) = self.shown(&run, progress)?;
+        let (state, prune) = self.shown(&mut run, progress)?;
         (self.state, self.prune, self.run) = (Some(state), prune, Some(run));
         Ok(())
     }
@@ -198,7 +198,7 @@ impl Stragen {
     /// copy pruned as if training ended here (the run goes on unpruned, so
     /// `fit(d, t1)` then `partial_fit(d, t2)` prunes what `fit(d, t1 + t2)`
     /// prunes).
-    fn shown(&self, run: &Run, progress: Progress<'_>) -> Result<(State, Option<PruneReport>)> {
+    fn shown(&self, run: &mut Run, progress: Progress<'_>) -> Result<(State, Option<PruneReport>)> {
         if self.params.online {
             return Ok((run.state(), None));
         }
@@ -254,10 +254,10 @@ impl Model for Stragen {
         if !resume(&mut run, &mut state, data, t, progress)? {
             return self.fit(data, t, progress);
         }
-        let Some(next) = run else {
+        let Some(mut next) = run else {
             return Err(cannot_continue("the run was lost; call fit"));
         };
-        let (state, prune) = self.shown(&next, progress)?;
+        let (state, prune) = self.shown(&mut next, progress)?;
         (self.state, self.prune, self.run) = (Some(state), prune, Some(next));
         Ok(())
     }
@@ -436,26 +436,31 @@ impl Run {
     }
 
     /// The off-line pruning phase (thesis 6.2.2) after the iterations
-    /// trained so far, on copies of the network, the babbling and the
-    /// generator: the run itself can train on. The pruned state (the
-    /// history as it stands) and the report.
-    fn pruned(&self, iterations: usize, progress: Progress<'_>) -> Result<(State, PruneReport)> {
+    /// trained so far, on copies of the network and the generator and on
+    /// the run's own babbling, put back where it stood afterwards (a mark,
+    /// not a clone of its eta columns): the run itself can train on. The
+    /// pruned state (the history as it stands) and the report.
+    fn pruned(
+        &mut self,
+        iterations: usize,
+        progress: Progress<'_>,
+    ) -> Result<(State, PruneReport)> {
         // Each drawn state's eta columns, read from the run's rows.
         let setup = &self.setup;
         let eta_of = |row: usize, q: &mut [f64]| setup.learn_row_cols(row, &setup.features, q);
-        let (mut net, mut mb, mut rng) =
-            (self.trainer.net.clone(), self.mb.clone(), self.rng.clone());
+        let (mut net, mut rng, mark) = (self.trainer.net.clone(), self.rng.clone(), self.mb.mark());
         let report = prune_offline(
             &mut net,
-            &mut mb,
+            &mut self.mb,
             eta_of,
             &mut rng,
             iterations,
             self.done,
             self.done.saturating_add(iterations),
             progress,
-        )?;
-        Ok((self.state_with(net), report))
+        );
+        self.mb.restore(mark)?;
+        Ok((self.state_with(net), report?))
     }
 
     /// The run's state with `network` in place of its own.
