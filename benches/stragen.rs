@@ -2,6 +2,9 @@
 //!
 //! - `two_link_40k`: the thesis run (two-link cloud, 40000 iterations, Q = 100,
 //!   history off), whole `fit`.
+//! - `motor_babbling_40k_q100` and `_3d`: Motor Babbling alone, 40000 draws
+//!   of 100 candidates over the two-link effector (2-D) and over 2731
+//!   uniform points in 3-D.
 //! - `step_vs_size`: the cost of one training step (Motor Babbling off: Q = 1,
 //!   so the draw is uniform) on a map of n nodes over a 3-D eta group, with the
 //!   grid index and with the brute-force scan.
@@ -56,6 +59,22 @@ fn two_link_40k(c: &mut Criterion) {
     group.bench_function("motor_babbling_40k_q100", |b| {
         b.iter(|| {
             let mut mb = MotorBabbling::new(eta.clone(), 2, 100);
+            let mut r = rng(1);
+            let mut s = 0;
+            for _ in 0..40_000 {
+                s ^= mb.next(&mut r);
+            }
+            black_box(s)
+        })
+    });
+    // The same over three columns (a PUMA's effector): 2731 uniform points.
+    let eta3: Vec<f64> = {
+        let mut r = rng(5);
+        (0..2731 * 3).map(|_| unit(&mut r)).collect()
+    };
+    group.bench_function("motor_babbling_40k_q100_3d", |b| {
+        b.iter(|| {
+            let mut mb = MotorBabbling::new(eta3.clone(), 3, 100);
             let mut r = rng(1);
             let mut s = 0;
             for _ in 0..40_000 {

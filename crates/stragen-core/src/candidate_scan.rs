@@ -1,4 +1,4 @@
-//! The nearest of one Motor Babbling draw's candidates over two eta
+//! The nearest of one Motor Babbling draw's candidates over 2 to 4 eta
 //! columns (thesis 6.1.1, docs/thesis-readings.md, reading 6), four
 //! candidates at a time on AVX2 when this CPU has it.
 //!
@@ -26,20 +26,23 @@ pub(crate) const MAX_Q: usize = 4096;
 /// least `q` entries. `None` when this CPU has no AVX2 (the caller scans
 /// one by one).
 #[inline]
-pub(crate) fn nearest_of_two_columns(
-    pool: &[[f64; 2]],
-    p: &[f64; 2],
+pub(crate) fn nearest_on_vectors<const K: usize>(
+    pool: &[[f64; K]],
+    p: &[f64; K],
     q: usize,
     rng: &mut crate::sampling::Rng,
     at: &mut [u32],
 ) -> Option<usize> {
     #[cfg(target_arch = "x86_64")]
     {
-        let fits = q <= at.len() && pool.len() > q && pool.len() <= u32::MAX as usize;
+        let fits = (2..=4).contains(&K)
+            && q <= at.len()
+            && pool.len() > q
+            && pool.len() <= u32::MAX as usize;
         if fits && std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2, checked just above, and the sizes
             // are those nearest_avx2 asks for.
-            return Some(unsafe { nearest_avx2(pool, p, q, rng, at) });
+            return Some(unsafe { nearest_avx2::<K>(pool, p, q, rng, at) });
         }
     }
     let _ = (pool, p, q, rng, at);
@@ -54,15 +57,16 @@ fn position(r32: u64, m: u64) -> usize {
     ((r32 * m) >> 32) as usize
 }
 
-/// [`nearest_of_two_columns`] on AVX2.
+/// [`nearest_on_vectors`] on AVX2.
 ///
 /// # Safety
-/// The CPU has AVX2; `q < pool.len() <= u32::MAX` and `q <= at.len()`.
+/// The CPU has AVX2; `2 <= K <= 4`, `q < pool.len() <= u32::MAX` and
+/// `q <= at.len()`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn nearest_avx2(
-    pool: &[[f64; 2]],
-    p: &[f64; 2],
+unsafe fn nearest_avx2<const K: usize>(
+    pool: &[[f64; K]],
+    p: &[f64; K],
     q: usize,
     rng: &mut Rng,
     at: &mut [u32],
@@ -77,6 +81,8 @@ unsafe fn nearest_avx2(
     // doubles (exact up to 2^53), `at` keeps their positions.
     let px = _mm256_set1_pd(p[0]);
     let py = _mm256_set1_pd(p[1]);
+    let pz = _mm256_set1_pd(p[2 % K]);
+    let pw = _mm256_set1_pd(p[3 % K]);
     let mut best = _mm256_set1_pd(f64::INFINITY);
     let mut best_order = _mm256_setzero_pd();
     let mut order = _mm256_setr_pd(0.0, 2.0, 1.0, 3.0);
@@ -87,24 +93,52 @@ unsafe fn nearest_avx2(
         let (r0, r1) = (rng.next_u64(), rng.next_u64());
         let (c0, c1, c2, c3) = (lo(r0), hi(r0), lo(r1), hi(r1));
         // SAFETY: 4g + 3 < q <= at.len(); every position is below
-        // m = pool.len() (`position`), so each pointer is to an [f64; 2]
-        // of the pool, read as two doubles.
-        let (xy01, xy23) = unsafe {
+        // m = pool.len() (`position`), so each pointer is to an [f64; K]
+        // of the pool (K >= 2), read as two doubles from its start and,
+        // for K = 4, two from its third.
+        let (a, b, c, d) = unsafe {
             *at.get_unchecked_mut(4 * g) = c0 as u32;
             *at.get_unchecked_mut(4 * g + 1) = c1 as u32;
             *at.get_unchecked_mut(4 * g + 2) = c2 as u32;
             *at.get_unchecked_mut(4 * g + 3) = c3 as u32;
+            (base.add(c0), base.add(c1), base.add(c2), base.add(c3))
+        };
+        // SAFETY: as above.
+        let (xy01, xy23) = unsafe {
             (
-                _mm256_loadu2_m128d(base.add(c1).cast(), base.add(c0).cast()),
-                _mm256_loadu2_m128d(base.add(c3).cast(), base.add(c2).cast()),
+                _mm256_loadu2_m128d(b.cast(), a.cast()),
+                _mm256_loadu2_m128d(d.cast(), c.cast()),
             )
         };
         let x = _mm256_unpacklo_pd(xy01, xy23); // x0 x2 x1 x3
         let y = _mm256_unpackhi_pd(xy01, xy23);
         let dx = _mm256_sub_pd(x, px);
         let dy = _mm256_sub_pd(y, py);
-        // sq_dist's sum: (0 + dx * dx) + dy * dy, the first addition exact.
-        let sq = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+        // sq_dist's sum, column by column: (0 + dx * dx) + dy * dy + ...,
+        // the first addition exact.
+        let mut sq = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+        if K == 3 {
+            // SAFETY: as above; element 2 of an [f64; 3].
+            let z = unsafe {
+                let z = |p: *const [f64; K]| *p.cast::<f64>().add(2);
+                _mm256_setr_pd(z(a), z(c), z(b), z(d))
+            };
+            let dz = _mm256_sub_pd(z, pz);
+            sq = _mm256_add_pd(sq, _mm256_mul_pd(dz, dz));
+        } else if K == 4 {
+            // SAFETY: as above; elements 2 and 3 of an [f64; 4].
+            let (zw01, zw23) = unsafe {
+                let zw = |p: *const [f64; K]| p.cast::<f64>().add(2);
+                (
+                    _mm256_loadu2_m128d(zw(b), zw(a)),
+                    _mm256_loadu2_m128d(zw(d), zw(c)),
+                )
+            };
+            let dz = _mm256_sub_pd(_mm256_unpacklo_pd(zw01, zw23), pz);
+            let dw = _mm256_sub_pd(_mm256_unpackhi_pd(zw01, zw23), pw);
+            sq = _mm256_add_pd(sq, _mm256_mul_pd(dz, dz));
+            sq = _mm256_add_pd(sq, _mm256_mul_pd(dw, dw));
+        }
         let nearer = _mm256_cmp_pd::<_CMP_LT_OQ>(sq, best);
         best = _mm256_blendv_pd(best, sq, nearer);
         best_order = _mm256_blendv_pd(best_order, order, nearer);
@@ -157,9 +191,9 @@ mod tests {
 
     /// The one-by-one scan over `sampling::candidates`'s paired draws: the
     /// first candidate at the smallest distance.
-    fn one_by_one(
-        pool: &[[f64; 2]],
-        p: &[f64; 2],
+    fn one_by_one<const K: usize>(
+        pool: &[[f64; K]],
+        p: &[f64; K],
         q: usize,
         r: &mut crate::sampling::Rng,
     ) -> usize {
@@ -186,27 +220,33 @@ mod tests {
 
     /// Points on a coarse lattice, repeated: many exact ties between
     /// distinct positions, for every count of candidates around the lanes.
-    #[test]
-    fn four_lanes_keep_the_first_nearest_candidate_and_the_stream() {
-        let mut r = rng(2);
-        let pool: Vec<[f64; 2]> = (0..300)
+    fn check<const K: usize>() {
+        let mut r = rng(K as u64);
+        let pool: Vec<[f64; K]> = (0..300)
             .map(|_| std::array::from_fn(|_| below(&mut r, 5) as f64 * 0.5))
             .collect();
         let mut at = vec![0; MAX_Q];
         for q in (1..=13).chain([99, 100, 101, 250]) {
             for seed in 0..200 {
-                let p: [f64; 2] = std::array::from_fn(|_| below(&mut r, 5) as f64 * 0.5);
+                let p: [f64; K] = std::array::from_fn(|_| below(&mut r, 5) as f64 * 0.5);
                 let (mut a, mut b) = (rng(seed), rng(seed));
-                let Some(got) = nearest_of_two_columns(&pool, &p, q, &mut a, &mut at) else {
+                let Some(got) = nearest_on_vectors(&pool, &p, q, &mut a, &mut at) else {
                     return; // no AVX2 here: the callers scan one by one
                 };
                 assert_eq!(
                     got,
                     one_by_one(&pool, &p, q, &mut b),
-                    "q = {q}, seed {seed}"
+                    "K {K}, q {q}, seed {seed}"
                 );
                 assert_eq!(a.next_u64(), b.next_u64(), "the stream after the draw");
             }
         }
+    }
+
+    #[test]
+    fn four_lanes_keep_the_first_nearest_candidate_and_the_stream() {
+        check::<2>();
+        check::<3>();
+        check::<4>();
     }
 }

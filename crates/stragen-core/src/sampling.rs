@@ -88,7 +88,7 @@ pub struct MotorBabbling {
     last: Option<usize>,
     /// The eta coordinates of the last sample.
     last_eta: Vec<f64>,
-    /// Whether draws over two columns may use vectors (tests turn it off
+    /// Whether draws over 2 to 4 columns may use vectors (tests turn it off
     /// to compare with the one-by-one scan), and their scratch: a draw's
     /// candidate positions.
     vectors: bool,
@@ -109,8 +109,8 @@ impl MotorBabbling {
             q: q.max(1),
             last: None,
             last_eta: vec![0.0; k],
-            vectors: k == 2,
-            candidate_positions: if k == 2 {
+            vectors: (2..=4).contains(&k),
+            candidate_positions: if (2..=4).contains(&k) {
                 vec![0; q.clamp(1, candidate_scan::MAX_Q)]
             } else {
                 Vec::new()
@@ -176,9 +176,9 @@ impl MotorBabbling {
             None => below(rng, self.left),
             Some(_) => match self.k {
                 1 => self.pick::<1>(rng),
-                2 => self.pick_two(rng),
-                3 => self.pick::<3>(rng),
-                4 => self.pick::<4>(rng),
+                2 => self.pick_vectors::<2>(rng),
+                3 => self.pick_vectors::<3>(rng),
+                4 => self.pick_vectors::<4>(rng),
                 _ => self.pick_any(rng),
             },
         };
@@ -289,17 +289,17 @@ impl MotorBabbling {
         best.pos
     }
 
-    /// [`MotorBabbling::pick`] over two columns, four candidates at a time
-    /// where the CPU allows (`candidate_scan.rs`): the same row.
-    fn pick_two(&mut self, rng: &mut Rng) -> usize {
-        let (pool, _) = self.pool_eta[..self.left * 2].as_chunks::<2>();
-        if let (true, Some(p)) = (self.vectors, self.last_eta.first_chunk()) {
+    /// [`MotorBabbling::pick`] over 2 to 4 columns, four candidates at a
+    /// time where the CPU allows (`candidate_scan.rs`): the same row.
+    fn pick_vectors<const K: usize>(&mut self, rng: &mut Rng) -> usize {
+        let (pool, _) = self.pool_eta[..self.left * K].as_chunks::<K>();
+        if let (true, Some(p)) = (self.vectors, self.last_eta.first_chunk::<K>()) {
             let at = &mut self.candidate_positions;
-            if let Some(pos) = candidate_scan::nearest_of_two_columns(pool, p, self.q, rng, at) {
+            if let Some(pos) = candidate_scan::nearest_on_vectors(pool, p, self.q, rng, at) {
                 return pos;
             }
         }
-        self.pick::<2>(rng)
+        self.pick::<K>(rng)
     }
 
     /// [`MotorBabbling::pick`] for any number of columns.
@@ -549,23 +549,22 @@ mod tests {
         }
     }
 
-    /// Over two columns with many exact ties (a coarse lattice, each point
-    /// repeated), draws four candidates at a time give the rows of the
-    /// one-by-one scan over several passes, for q around the lanes.
+    /// Over 2 to 4 columns with many exact ties (a coarse lattice, each
+    /// point repeated), draws four candidates at a time give the rows of
+    /// the one-by-one scan over several passes, for q around the lanes.
     #[test]
     fn vector_draws_give_the_rows_of_the_one_by_one_scan() {
-        let eta: Vec<f64> = (0..2 * 500).map(|i| ((i * 37) % 7) as f64 * 0.25).collect();
-        for q in [1, 2, 3, 4, 5, 6, 7, 8, 9, 99, 100, 101, 600] {
-            let mut vectors = MotorBabbling::new(eta.clone(), 2, q);
-            let mut scalar = MotorBabbling::new(eta.clone(), 2, q);
-            scalar.vectors = false;
-            let (mut a, mut b) = (rng(8), rng(8));
-            for draw in 0..1600 {
-                assert_eq!(
-                    vectors.next(&mut a),
-                    scalar.next(&mut b),
-                    "q {q}, draw {draw}"
-                );
+        for k in 2..=4 {
+            let eta: Vec<f64> = (0..k * 500).map(|i| ((i * 37) % 7) as f64 * 0.25).collect();
+            for q in [1, 2, 3, 4, 5, 6, 7, 8, 9, 99, 100, 101, 600] {
+                let mut vectors = MotorBabbling::new(eta.clone(), k, q);
+                let mut scalar = MotorBabbling::new(eta.clone(), k, q);
+                scalar.vectors = false;
+                let (mut a, mut b) = (rng(8), rng(8));
+                for draw in 0..1600 {
+                    let (x, y) = (vectors.next(&mut a), scalar.next(&mut b));
+                    assert_eq!(x, y, "k {k}, q {q}, draw {draw}");
+                }
             }
         }
     }
