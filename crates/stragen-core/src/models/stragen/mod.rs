@@ -3,6 +3,7 @@
 //! off-line pruning phase (6.2.2).
 
 pub mod prune;
+mod rate;
 
 use super::common::{
     add_iterations, cannot_continue, check_common, resume, Resumable, Setup, HISTORY_STREAM,
@@ -16,6 +17,7 @@ use crate::progress::{check_finite_every, run_chunked};
 use crate::sampling::{rng, MotorBabbling, Rng};
 use crate::{Result, StragenError};
 use prune::{prune_offline, PruneReport};
+use rate::Rate;
 use serde_json::{Map, Value};
 
 crate::params! {
@@ -383,7 +385,7 @@ impl Run {
         let trainer = Trainer {
             params: params.clone(),
             subgroups,
-            sigma_f,
+            rate: Rate::new(params.eps_b, params.alpha_f, sigma_f),
             net,
             history: History::default(),
             eta_q: vec![0.0; eta.len()],
@@ -507,7 +509,7 @@ impl Resumable for Run {
 struct Trainer {
     params: StragenParams,
     subgroups: Vec<Subgroup>,
-    sigma_f: f64,
+    rate: Rate,
     net: Network,
     history: History,
     eta_q: Vec<f64>,
@@ -559,14 +561,7 @@ impl Trainer {
                 net.connect(a, b);
             }
         } else {
-            let sigma = net.wins[s1] as f64;
-            let p = &self.params;
-            let rho = if sigma <= self.sigma_f {
-                p.eps_b * p.alpha_f.powf(sigma / self.sigma_f)
-            } else {
-                p.eps_b * p.alpha_f
-            };
-            net.move_toward(s1, xi, rho);
+            net.move_toward(s1, xi, self.rate.of(net.wins[s1]));
         }
         if self.params.online {
             self.prune_online(s1);
@@ -661,7 +656,7 @@ mod tests {
             let mut tr = Trainer {
                 params: params.clone(),
                 subgroups: subgroups.to_vec(),
-                sigma_f: 1.0,
+                rate: Rate::new(params.eps_b, params.alpha_f, 1.0),
                 net,
                 history: History::default(),
                 eta_q: vec![0.0; 2],
