@@ -56,34 +56,27 @@ fn two_link_40k(c: &mut Criterion) {
         .chunks_exact(6)
         .flat_map(|r| [r[2], r[3]])
         .collect();
-    group.bench_function("motor_babbling_40k_q100", |b| {
-        b.iter(|| {
-            let mut mb = MotorBabbling::new(eta.clone(), 2, 100);
-            let mut r = rng(1);
-            let mut s = 0;
-            for _ in 0..40_000 {
-                s ^= mb.next(&mut r);
-            }
-            black_box(s)
-        })
-    });
+    group.bench_function("motor_babbling_40k_q100", |b| b.iter(|| babble(&eta, 2)));
     // The same over three columns (a PUMA's effector): 2731 uniform points.
     let eta3: Vec<f64> = {
         let mut r = rng(5);
         (0..2731 * 3).map(|_| unit(&mut r)).collect()
     };
     group.bench_function("motor_babbling_40k_q100_3d", |b| {
-        b.iter(|| {
-            let mut mb = MotorBabbling::new(eta3.clone(), 3, 100);
-            let mut r = rng(1);
-            let mut s = 0;
-            for _ in 0..40_000 {
-                s ^= mb.next(&mut r);
-            }
-            black_box(s)
-        })
+        b.iter(|| babble(&eta3, 3))
     });
     group.finish();
+}
+
+/// 40000 Motor Babbling draws of 100 candidates over `eta` (`k` columns).
+fn babble(eta: &[f64], k: usize) -> usize {
+    let mut mb = MotorBabbling::new(eta.to_vec(), k, 100);
+    let mut r = rng(1);
+    let mut s = 0;
+    for _ in 0..40_000 {
+        s ^= mb.next(&mut r);
+    }
+    black_box(s)
 }
 
 /// One STRAGEN-like step on a map of `n` nodes: a uniform draw, the nearest
