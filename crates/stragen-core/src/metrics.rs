@@ -123,6 +123,24 @@ pub fn babbling_rows_of(
     (0..iterations).map(|_| mb.next(&mut r)).collect()
 }
 
+/// [`babbling_rows_of`] over `n` rows of `k` columns read in place by
+/// `eta_of(row, out)` ([`MotorBabbling::in_place`]): the same rows without
+/// the copy of the columns.
+pub fn babbling_rows_reading(
+    n: usize,
+    k: usize,
+    iterations: usize,
+    q: usize,
+    seed: u64,
+    mut eta_of: impl FnMut(usize, &mut [f64]),
+) -> Vec<usize> {
+    let mut mb = MotorBabbling::in_place(n, k, q);
+    let mut r = rng(seed);
+    (0..iterations)
+        .map(|_| mb.next_reading(&mut r, &mut eta_of))
+        .collect()
+}
+
 /// Mean distance from the given data rows to their nearest node, on columns
 /// `cols`, with the nearest node chosen on those same columns. `nodes` and
 /// `data` are row-major with `dim` columns, in the same units.

@@ -75,15 +75,22 @@ impl RandomOrder {
 /// ([`MotorBabbling::add_rows`]) join the pool of the current pass at the
 /// end of its unpresented rows: nothing else indexes the pool, so nothing
 /// needs rebuilding.
+///
+/// A sampler made by [`MotorBabbling::in_place`] holds no coordinates: its
+/// draws ([`MotorBabbling::next_reading`]) read each candidate's from the
+/// rows where they are, for data too large to copy columns of; it draws the
+/// same rows.
 #[derive(Debug, Clone)]
 pub struct MotorBabbling {
     k: usize,
     n: usize,
     q: usize,
     /// Every row, the `left` unpresented ones first, and their eta
-    /// coordinates in the same order (`k` a row).
+    /// coordinates in the same order (`k` a row; empty when `in_place`).
     pool: Vec<u32>,
     pool_eta: Vec<f64>,
+    /// Whether the coordinates are read from the rows at each draw.
+    in_place: bool,
     left: usize,
     last: Option<usize>,
     /// The eta coordinates of the last sample.
@@ -103,6 +110,7 @@ impl MotorBabbling {
         MotorBabbling {
             pool: (0..n as u32).collect(),
             pool_eta: eta,
+            in_place: false,
             left: n,
             k,
             n,
@@ -115,6 +123,27 @@ impl MotorBabbling {
             } else {
                 Vec::new()
             },
+        }
+    }
+
+    /// A sampler over `n` rows (at least one) of `k` eta columns that it
+    /// does not hold: [`MotorBabbling::next_reading`] reads the
+    /// candidates' coordinates from the rows. It draws the rows
+    /// [`MotorBabbling::new`] draws over the same coordinates, without the
+    /// copy of the columns (docs/design.md, "Data model").
+    pub fn in_place(n: usize, k: usize, q: usize) -> MotorBabbling {
+        MotorBabbling {
+            pool: (0..n as u32).collect(),
+            pool_eta: Vec::new(),
+            in_place: true,
+            left: n,
+            k,
+            n,
+            q: q.max(1),
+            last: None,
+            last_eta: vec![0.0; k],
+            vectors: false,
+            candidate_positions: Vec::new(),
         }
     }
 
@@ -159,21 +188,41 @@ impl MotorBabbling {
         }
         let (left, k) = (self.left, self.k);
         self.pool.splice(left..left, self.n as u32..n as u32);
-        self.pool_eta
-            .splice(left * k..left * k, eta.iter().copied());
+        if !self.in_place {
+            self.pool_eta
+                .splice(left * k..left * k, eta.iter().copied());
+        }
         self.left += added;
         self.n = n;
         Ok(())
     }
 
-    /// The next row.
+    /// The next row, of a sampler that holds its coordinates
+    /// ([`MotorBabbling::new`]; one made by [`MotorBabbling::in_place`]
+    /// draws with [`MotorBabbling::next_reading`]).
     pub fn next(&mut self, rng: &mut Rng) -> usize {
+        debug_assert!(
+            !self.in_place,
+            "an in-place sampler draws with next_reading"
+        );
+        self.next_reading(rng, |_, _| {})
+    }
+
+    /// The next row; `eta_of(row, out)` writes a row's eta coordinates
+    /// when the sampler reads them in place (a sampler that holds them
+    /// never calls it).
+    pub fn next_reading(
+        &mut self,
+        rng: &mut Rng,
+        mut eta_of: impl FnMut(usize, &mut [f64]),
+    ) -> usize {
         if self.left == 0 {
             self.restore_row_order();
             self.left = self.n;
         }
         let pos = match self.last {
             None => below(rng, self.left),
+            Some(_) if self.in_place => self.pick_reading(rng, &mut eta_of),
             Some(_) => match self.k {
                 1 => self.pick::<1>(rng),
                 2 => self.pick_vectors::<2>(rng),
@@ -184,8 +233,12 @@ impl MotorBabbling {
         };
         let k = self.k;
         let row = self.pool[pos] as usize;
-        self.last_eta
-            .copy_from_slice(&self.pool_eta[pos * k..pos * k + k]);
+        if self.in_place {
+            eta_of(row, &mut self.last_eta);
+        } else {
+            self.last_eta
+                .copy_from_slice(&self.pool_eta[pos * k..pos * k + k]);
+        }
         let end = self.left - 1;
         self.swap(pos, end);
         self.left = end;
@@ -198,6 +251,9 @@ impl MotorBabbling {
         if a != b {
             let k = self.k;
             self.pool.swap(a, b);
+            if self.in_place {
+                return;
+            }
             for j in 0..k {
                 self.pool_eta.swap(a * k + j, b * k + j);
             }
@@ -233,9 +289,22 @@ impl MotorBabbling {
                 &format!("a mark of this sampler's {} rows", self.n),
             ));
         }
-        // Row r at position r, then each position i takes row mark.pool[i],
-        // cycle by cycle.
-        self.restore_row_order();
+        // Held coordinates: row r at position r, then each position i
+        // takes row mark.pool[i].
+        if !self.in_place {
+            self.restore_row_order();
+            self.permute_coordinates(&mark.pool);
+        }
+        self.pool = mark.pool;
+        self.left = mark.left;
+        self.last = mark.last;
+        self.last_eta = mark.last_eta;
+        Ok(())
+    }
+
+    /// Moves the coordinates held in row order to the pool order `order`
+    /// (position `i` takes row `order[i]`), cycle by cycle, in place.
+    fn permute_coordinates(&mut self, order: &[u32]) {
         let k = self.k;
         let mut placed = vec![false; self.n];
         let mut held = vec![0.0; k];
@@ -247,7 +316,7 @@ impl MotorBabbling {
             let mut i = start;
             loop {
                 placed[i] = true;
-                let from = mark.pool[i] as usize;
+                let from = order[i] as usize;
                 if from == start {
                     self.pool_eta[i * k..i * k + k].copy_from_slice(&held);
                     break;
@@ -256,11 +325,6 @@ impl MotorBabbling {
                 i = from;
             }
         }
-        self.pool = mark.pool;
-        self.left = mark.left;
-        self.last = mark.last;
-        self.last_eta = mark.last_eta;
-        Ok(())
     }
 
     /// Puts every row back at its own position (a pass is over): the pool
@@ -300,6 +364,19 @@ impl MotorBabbling {
             }
         }
         self.pick::<K>(rng)
+    }
+
+    /// [`MotorBabbling::pick`] and [`MotorBabbling::pick_any`] over
+    /// coordinates read from the rows: the same candidates (paired for 1 to
+    /// 4 columns), the same nearest.
+    fn pick_reading(&self, rng: &mut Rng, eta_of: &mut impl FnMut(usize, &mut [f64])) -> usize {
+        let mut c = vec![0.0; self.k];
+        let mut best = Best::default();
+        candidates(self.q, self.left, self.k <= 4, rng, |pos| {
+            eta_of(self.pool[pos] as usize, &mut c);
+            best.offer(pos, crate::geometry::sq_dist(&c, &self.last_eta));
+        });
+        best.pos
     }
 
     /// [`MotorBabbling::pick`] for any number of columns.
@@ -565,6 +642,42 @@ mod tests {
                     let (x, y) = (vectors.next(&mut a), scalar.next(&mut b));
                     assert_eq!(x, y, "k {k}, q {q}, draw {draw}");
                 }
+            }
+        }
+    }
+
+    /// A sampler reading its coordinates in place draws the rows of one
+    /// holding them, for 1 to 7 columns, across passes, rows streamed in
+    /// mid-pass and a mark restored.
+    #[test]
+    fn an_in_place_sampler_draws_the_rows_of_one_holding_the_columns() {
+        for k in 1..=7 {
+            let eta: Vec<f64> = (0..k * 300).map(|i| ((i * 37) % 11) as f64 * 0.5).collect();
+            for q in [1, 5, 100, 400] {
+                let mut held = MotorBabbling::new(eta[..200 * k].to_vec(), k, q);
+                let mut read = MotorBabbling::in_place(200, k, q);
+                let at =
+                    |row: usize, out: &mut [f64]| out.copy_from_slice(&eta[row * k..row * k + k]);
+                let (mut a, mut b) = (rng(3), rng(3));
+                let mut both =
+                    |held: &mut MotorBabbling, read: &mut MotorBabbling, draws: usize| {
+                        for draw in 0..draws {
+                            let want = held.next(&mut a);
+                            assert_eq!(
+                                read.next_reading(&mut b, at),
+                                want,
+                                "k {k}, q {q}, draw {draw}"
+                            );
+                        }
+                    };
+                both(&mut held, &mut read, 250);
+                held.add_rows(&eta[200 * k..]).unwrap();
+                read.add_rows(&eta[200 * k..]).unwrap();
+                let (mark_held, mark_read) = (held.mark(), read.mark());
+                both(&mut held, &mut read, 100);
+                held.restore(mark_held).unwrap();
+                read.restore(mark_read).unwrap();
+                both(&mut held, &mut read, 500);
             }
         }
     }

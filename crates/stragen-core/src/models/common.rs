@@ -146,7 +146,8 @@ thread_local! {
 }
 
 /// Whether a normalising run keeps a copy of `bytes` of data in learning
-/// units ([`NORMALISED_COPY_MAX_BYTES`]).
+/// units ([`NORMALISED_COPY_MAX_BYTES`]); beyond, a run also copies no
+/// column of it ([`Setup::reads_in_place`]).
 fn keeps_normalised_copy(bytes: usize) -> bool {
     #[cfg(test)]
     if NORMALISE_ON_THE_FLY.get() {
@@ -347,6 +348,13 @@ impl Setup {
                 .zip(cols)
                 .for_each(|(o, &c)| *o = self.scale.forward_value(c, x[c])),
         }
+    }
+
+    /// Whether the data is too large to copy columns of
+    /// ([`NORMALISED_COPY_MAX_BYTES`]): STRAGEN's Motor Babbling then reads
+    /// its candidates' coordinates from the rows ([`Setup::learn_row_cols`]).
+    pub fn reads_in_place(&self) -> bool {
+        !keeps_normalised_copy(std::mem::size_of_val(&self.raw[..]))
     }
 
     /// Columns `cols` of rows `rows` in learning units, row-major.

@@ -12,7 +12,7 @@ use super::{Data, Model, Progress, State};
 use crate::graph::Network;
 use crate::history_schedule::HistorySchedule;
 use crate::layout::Layout;
-use crate::metrics::{babbling_rows_of, History};
+use crate::metrics::{babbling_rows_of, babbling_rows_reading, History};
 use crate::progress::{check_finite_every, run_chunked};
 use crate::sampling::{rng, MotorBabbling, Rng};
 use crate::{Result, StragenError};
@@ -361,21 +361,26 @@ impl Run {
         let trainer_metric = setup.space.metric(&eta);
         if params.history_every > 0 {
             // Before the run's own babbling, so that the two never hold
-            // their copies of the eta columns at once.
-            let rows = babbling_rows_of(
-                setup.learn_cols(0..n_rows, &eta),
-                eta.len(),
-                params.history_samples,
-                params.q,
-                params.seed ^ HISTORY_STREAM,
-            );
+            // their copies of the eta columns at once (none of large data).
+            let (samples, seed) = (params.history_samples, params.seed ^ HISTORY_STREAM);
+            let rows = if setup.reads_in_place() {
+                let eta_of = |row: usize, q: &mut [f64]| setup.learn_row_cols(row, &eta, q);
+                babbling_rows_reading(n_rows, eta.len(), samples, params.q, seed, eta_of)
+            } else {
+                let columns = setup.learn_cols(0..n_rows, &eta);
+                babbling_rows_of(columns, eta.len(), samples, params.q, seed)
+            };
             setup.attach_history(&eta, rows, Some(&trainer_metric));
             // The brute-force twin searches the history afresh as well.
             if brute_force {
                 setup.naive_history();
             }
         }
-        let mb = MotorBabbling::new(setup.learn_cols(0..n_rows, &eta), eta.len(), params.q);
+        let mb = if setup.reads_in_place() {
+            MotorBabbling::in_place(n_rows, eta.len(), params.q)
+        } else {
+            MotorBabbling::new(setup.learn_cols(0..n_rows, &eta), eta.len(), params.q)
+        };
         let mut net = setup.network(brute_force);
         // Two random, distinct samples (thesis 6.1.3).
         for row in setup.two_rows(&mut r) {
@@ -415,7 +420,7 @@ impl Run {
         let p = &trainer.params;
         let schedule = HistorySchedule::new(p.history_every, &p.history_spacing)?;
         run_chunked(t, 0, grand_total, progress, |i| {
-            let row = mb.next(rng);
+            let row = mb.next_reading(rng, |row, q| setup.learn_row_cols(row, &setup.features, q));
             let t = start + i;
             trainer.step(setup.row(row), row, t);
             let done = t + 1;

@@ -43,7 +43,7 @@ pub fn prune_offline(
     let mut won = vec![false; net.n_nodes()];
     let mut used = vec![false; net.n_edges()];
     run_chunked(iterations, offset, grand_total, progress, |_| {
-        let row = mb.next(rng);
+        let row = mb.next_reading(rng, &mut eta_of);
         eta_of(row, &mut q);
         if let Some(nt) = net.nearest_two(&q) {
             won[nt.first] = true;
