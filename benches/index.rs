@@ -10,6 +10,9 @@
 //!   index (the loose k-d tree, `index/tree.rs`) against the scan.
 //! - `nearest_two_high`: the switch-over from the scan to the tree, 5 to 8
 //!   uniform columns, 32 to 100000 points.
+//! - `scan_vs_grid`: where the vector block scan (`index/scan.rs`) hands
+//!   over to the grid, 1 to 4 uniform columns, 32 to 2048 points: the grid,
+//!   the block scan on AVX2 (when the CPU has it) and on the baseline.
 //! - `gng_7d_1e4`: what one GNG learning step costs on a 7-D map of 10000
 //!   nodes (trained from 2 nodes on Panda-like joint angles, then capped),
 //!   with the index and with the scan (`GngModel::fit_brute_force`).
@@ -23,7 +26,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use std::time::{Duration, Instant};
 use stragen_core::filter::min_dist_filter;
 use stragen_core::geometry::{Metric, Topology};
-use stragen_core::index::{brute_nearest_two, BoxTree, Index};
+use stragen_core::index::{brute_nearest_two, BlockScan, BoxTree, Grid, Index, Width};
 use stragen_core::layout::{Group, Layout};
 use stragen_core::models::gng::{GngModel, GngParams};
 use stragen_core::models::{Data, Model};
@@ -84,20 +87,23 @@ fn nearest_two_angles(c: &mut Criterion) {
                 [angles[2 * r], angles[2 * r + 1]]
             })
             .collect();
-        let mut euclid = Index::new(2);
+        // The Euclidean grid itself: a small Euclidean index scans instead.
+        let euclid = Grid::build(&pts, 2);
+        group.bench_with_input(BenchmarkId::new("euclidean_grid", n), &n, |b, _| {
+            let mut k = 0;
+            b.iter(|| {
+                k = (k + 1) % rows;
+                black_box(euclid.nearest_two(&pts, &angles[2 * k..2 * k + 2]))
+            })
+        });
         let mut wrapped = Index::with_metric(metric.clone());
         let mut scan = Index::with_metric(metric.clone()).without_grid();
         for p in pts.chunks_exact(2) {
-            euclid.push(p);
             wrapped.push(p);
             scan.push(p);
         }
-        assert!(euclid.uses_grid() && wrapped.uses_grid() && !scan.uses_grid());
-        for (name, index) in [
-            ("euclidean_grid", &euclid),
-            ("wrapped_grid", &wrapped),
-            ("wrapped_scan", &scan),
-        ] {
+        assert!(wrapped.uses_grid() && !scan.uses_grid());
+        for (name, index) in [("wrapped_grid", &wrapped), ("wrapped_scan", &scan)] {
             group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
                 let mut k = 0;
                 b.iter(|| {
@@ -237,6 +243,39 @@ fn nearest_two_high(c: &mut Criterion) {
     group.finish();
 }
 
+fn scan_vs_grid(c: &mut Criterion) {
+    let mut group = c.benchmark_group("scan_vs_grid");
+    group
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(1));
+    for dim in 1..=4 {
+        for n in [32usize, 64, 128, 256, 512, 1024, 2048] {
+            let pts = points(n, dim, 1);
+            let queries = points(1024, dim, 2);
+            let grid = Grid::build(&pts, dim);
+            let scan = BlockScan::build(&pts, dim);
+            group.bench_with_input(BenchmarkId::new(format!("grid_{dim}d"), n), &n, |b, _| {
+                let mut k = 0;
+                b.iter(|| {
+                    k = (k + 1) % 1024;
+                    black_box(grid.nearest_two(&pts, &queries[k * dim..k * dim + dim]))
+                })
+            });
+            for (name, width) in [("avx2", Width::Avx2), ("baseline", Width::Baseline)] {
+                let id = BenchmarkId::new(format!("scan_{name}_{dim}d"), n);
+                group.bench_with_input(id, &n, |b, _| {
+                    let mut k = 0;
+                    b.iter(|| {
+                        k = (k + 1) % 1024;
+                        black_box(scan.nearest_two_with(&queries[k * dim..k * dim + dim], width))
+                    })
+                });
+            }
+        }
+    }
+    group.finish();
+}
+
 /// Learning steps timed per call of `partial_fit` (the copy it makes of
 /// the run, measured by a call of one step, is taken off).
 const GNG_STEPS: usize = 10_000;
@@ -310,6 +349,7 @@ criterion_group!(
     build,
     nearest_two_7d,
     nearest_two_high,
+    scan_vs_grid,
     gng_7d_1e4
 );
 criterion_main!(benches);

@@ -20,9 +20,11 @@
 //! scan's answer bit for bit. Over more than [`GRID_MAX_DIM`] columns with
 //! a periodic one the index scans.
 
+pub(crate) mod scan;
 mod tree;
 mod wrapped;
 
+pub use scan::{scan_max_points, BlockScan, Width, SCAN_MAX_DIM};
 pub use tree::{BoxTree, TREE_MAX_DIM, TREE_MIN_DIM};
 
 /// Below this many points the brute-force scan wins (measured with
@@ -587,6 +589,9 @@ pub struct Index {
     grid_built_at: usize,
     /// The loose k-d tree over 5 to 8 Euclidean columns (`index/tree.rs`).
     tree: Option<BoxTree>,
+    /// The vector scan of a small Euclidean index over 1 to 4 columns
+    /// (`index/scan.rs`); the grid takes over from [`scan_max_points`].
+    scan: Option<BlockScan>,
     /// Whether a grid (or tree) may be used at all (tests force brute force with false).
     allow_grid: bool,
     /// A metric with a periodic column; `None` is Euclidean (the fast path).
@@ -602,6 +607,7 @@ impl Index {
             grid: None,
             grid_built_at: 0,
             tree: None,
+            scan: None,
             allow_grid: true,
             metric: None,
         }
@@ -651,6 +657,7 @@ impl Index {
         self.allow_grid = false;
         self.grid = None;
         self.tree = None;
+        self.scan = None;
         self
     }
 
@@ -698,6 +705,11 @@ impl Index {
         self.tree.is_some()
     }
 
+    /// Whether the vector block scan currently backs the search.
+    pub fn uses_block_scan(&self) -> bool {
+        self.scan.is_some()
+    }
+
     /// Builds, rebuilds or drops the loose k-d tree as the point count
     /// asks (columns 5 to 8, Euclidean, at least `TREE_MIN_POINTS`).
     fn maybe_retree(&mut self) {
@@ -719,8 +731,20 @@ impl Index {
             self.maybe_retree();
             return;
         }
-        let wants =
-            self.allow_grid && self.dim <= GRID_MAX_DIM && self.dim > 0 && n >= GRID_MIN_POINTS;
+        // A small Euclidean index scans on vectors; a wrapped one scans
+        // below GRID_MIN_POINTS (brute_nearest_two_metric).
+        let euclidean = self.allow_grid && self.dim > 0 && self.metric.is_none();
+        let scans = euclidean && n < scan_max_points(self.dim);
+        if !scans {
+            self.scan = None;
+        } else if self.scan.is_none() {
+            self.scan = Some(BlockScan::build(&self.coords, self.dim));
+        }
+        let wants = self.allow_grid
+            && self.dim <= GRID_MAX_DIM
+            && self.dim > 0
+            && n >= GRID_MIN_POINTS
+            && !scans;
         if !wants {
             self.grid = None;
             return;
@@ -748,6 +772,9 @@ impl Index {
         if let Some(t) = &mut self.tree {
             t.insert(id, p);
         }
+        if let Some(s) = &mut self.scan {
+            s.push(p);
+        }
         self.maybe_regrid();
         id
     }
@@ -759,6 +786,9 @@ impl Index {
         self.coords[id * dim..(id + 1) * dim].copy_from_slice(&p[..dim]);
         if let Some(g) = &mut self.grid {
             g.update(id, p);
+        }
+        if let Some(s) = &mut self.scan {
+            s.set(id, p);
         }
         if let Some(t) = &mut self.tree {
             t.update(id, p);
@@ -786,6 +816,9 @@ impl Index {
             }
             t.truncate(last);
         }
+        if let Some(s) = &mut self.scan {
+            s.swap_remove(id);
+        }
         if id != last {
             self.coords
                 .copy_within(last * dim..(last + 1) * dim, id * dim);
@@ -799,6 +832,9 @@ impl Index {
     pub fn nearest_two(&self, q: &[f64]) -> Option<NearestTwo> {
         if let Some(t) = &self.tree {
             return t.nearest_two(q);
+        }
+        if let Some(s) = &self.scan {
+            return s.nearest_two(q);
         }
         match (&self.grid, &self.metric) {
             (Some(g), _) => g.nearest_two(&self.coords, q),

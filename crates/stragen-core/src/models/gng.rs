@@ -1104,6 +1104,58 @@ pub(crate) mod tests {
         assert_eq!(m.history().capped_at, Some(1800));
     }
 
+    /// Every search a CPU may pick learns the same network, bit for bit:
+    /// the block scan on AVX2 (with its own switch-over to the grid), the
+    /// baseline scan (this thread forced onto it, so the grid takes over
+    /// sooner) and the naive twin's scalar scan, on 1 to 4 features of
+    /// small integers (many exact ties), on maps grown past both
+    /// switch-overs.
+    #[test]
+    fn every_scan_width_learns_the_same_network() {
+        use crate::index::scan::force_baseline;
+        use crate::index::scan_max_points;
+        for dim in 1..=4 {
+            let mut r = rng(40 + dim as u64);
+            let raw: Vec<f64> = (0..3000 * dim)
+                .map(|_| (unit(&mut r) * 12.0).floor())
+                .collect();
+            let cols: Vec<usize> = (0..dim).collect();
+            let data = data_of(raw, dim, &[("x", &cols)]);
+            let params = GngParams {
+                lam: 10,
+                history_every: 2000,
+                history_samples: 200,
+                ..Default::default()
+            };
+            let wide_from = scan_max_points(dim);
+            force_baseline(true);
+            let base_from = scan_max_points(dim);
+            let t_max = 10 * (wide_from.max(base_from) + 50);
+            let baseline = fit(params.clone(), &data, t_max);
+            force_baseline(false);
+            let wide = fit(params.clone(), &data, t_max);
+            let mut naive = GngModel::new(params).unwrap();
+            naive.fit_brute_force(&data, t_max).unwrap();
+            let bits = |m: &GngModel| -> (Vec<u64>, Vec<u64>) {
+                let net = m.network().unwrap();
+                let w = net.all_weights().iter().map(|v| v.to_bits()).collect();
+                let e = (0..net.n_nodes())
+                    .map(|i| net.stored_error(i).to_bits())
+                    .collect();
+                (w, e)
+            };
+            assert!(wide.network().unwrap().n_nodes() > wide_from.max(base_from));
+            for other in [&baseline, &naive] {
+                assert_eq!(bits(&wide), bits(other), "{dim} columns");
+                assert_eq!(
+                    wide.network().unwrap().edges(),
+                    other.network().unwrap().edges()
+                );
+                assert_eq!(wide.history(), other.history());
+            }
+        }
+    }
+
     #[test]
     fn same_seed_same_network() {
         let data = annulus(800, 5);
