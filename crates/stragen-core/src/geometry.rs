@@ -326,9 +326,7 @@ impl ColumnSpace {
     #[inline]
     pub fn move_toward(&self, w: &mut [f64], x: &[f64], rate: f64) {
         if self.linear {
-            for (w, &xv) in w.iter_mut().zip(x) {
-                *w += rate * (xv - *w);
-            }
+            move_linear(w, x, rate);
             return;
         }
         // Topology::toward column by column, the periods looked up flat.
@@ -349,6 +347,37 @@ impl ColumnSpace {
                 (Some(t), Some(&lo)) => t.midpoint(x, y, lo),
                 _ => (x + y) / 2.0,
             };
+        }
+    }
+}
+
+/// `w += rate (x - w)` on every column of `w`: a loop of fixed length for
+/// 1 to 8 columns, which the compiler unrolls (a GNG step moves the winner
+/// and its neighbours, several hundred thousand moves a fit, where the
+/// loop of run-time length cost about 90 instructions a 6-column move).
+#[inline(always)]
+fn move_linear(w: &mut [f64], x: &[f64], rate: f64) {
+    #[inline(always)]
+    fn fixed<const D: usize>(w: &mut [f64], x: &[f64], rate: f64) {
+        if let (Some(w), Some(x)) = (w.first_chunk_mut::<D>(), x.first_chunk::<D>()) {
+            for (w, &xv) in w.iter_mut().zip(x) {
+                *w += rate * (xv - *w);
+            }
+        }
+    }
+    match w.len().min(x.len()) {
+        1 => fixed::<1>(w, x, rate),
+        2 => fixed::<2>(w, x, rate),
+        3 => fixed::<3>(w, x, rate),
+        4 => fixed::<4>(w, x, rate),
+        5 => fixed::<5>(w, x, rate),
+        6 => fixed::<6>(w, x, rate),
+        7 => fixed::<7>(w, x, rate),
+        8 => fixed::<8>(w, x, rate),
+        _ => {
+            for (w, &xv) in w.iter_mut().zip(x) {
+                *w += rate * (xv - *w);
+            }
         }
     }
 }
@@ -580,6 +609,22 @@ mod tests {
             assert!(m >= lo && m < lo + period);
             assert!((c.diff(m, v).abs() - c.diff(t, m).abs()).abs() < 1e-9);
             assert!((2.0 * c.diff(m, v).abs() - before).abs() < 1e-9);
+        }
+    }
+
+    /// The fixed-length moves give the plain loop's bits at every length.
+    #[test]
+    fn linear_moves_of_every_length_are_the_plain_loop() {
+        for dim in 0..12 {
+            let x: Vec<f64> = (0..dim).map(|k| 0.3 * k as f64 - 1.1).collect();
+            let mut w: Vec<f64> = (0..dim).map(|k| 1.7 / (k as f64 + 0.9)).collect();
+            let mut want = w.clone();
+            for (w, &xv) in want.iter_mut().zip(&x) {
+                *w += 0.007 * (xv - *w);
+            }
+            ColumnSpace::linear(dim).move_toward(&mut w, &x, 0.007);
+            let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&w), bits(&want), "{dim} columns");
         }
     }
 

@@ -331,13 +331,11 @@ impl Network {
 
     #[inline]
     fn sync_index(&mut self, i: usize) {
-        let dim = self.dim;
+        let w = &self.weights[i * self.dim..(i + 1) * self.dim];
         for (slot, &c) in self.eta_buf.iter_mut().zip(&self.eta) {
-            *slot = self.weights[i * dim + c];
+            *slot = w[c];
         }
-        let eta = std::mem::take(&mut self.eta_buf);
-        self.index.set(i, &eta);
-        self.eta_buf = eta;
+        self.index.set(i, &self.eta_buf);
     }
 
     /// Nearest and second-nearest node of a point given on the eta columns.

@@ -578,6 +578,25 @@ impl Grid {
     }
 }
 
+/// `dst.copy_from_slice(src)` with fixed-size copies for 1 to 4 values,
+/// which the compiler inlines: a move's copy of a few eta coordinates was a
+/// call of `memmove` (a tenth of a GNG fit on the two-link effector).
+#[inline(always)]
+fn copy_point(dst: &mut [f64], src: &[f64]) {
+    fn copy<const K: usize>(dst: &mut [f64], src: &[f64]) {
+        if let (Some(d), Some(s)) = (dst.first_chunk_mut::<K>(), src.first_chunk::<K>()) {
+            *d = *s;
+        }
+    }
+    match dst.len() {
+        1 => copy::<1>(dst, src),
+        2 => copy::<2>(dst, src),
+        3 => copy::<3>(dst, src),
+        4 => copy::<4>(dst, src),
+        _ => dst.copy_from_slice(src),
+    }
+}
+
 /// A moving point set with exact nearest-two search: brute force while small,
 /// a uniform grid once it is large. Ids are dense, `0..len()`; removal is
 /// swap-with-last, mirroring the network's node store.
@@ -783,7 +802,7 @@ impl Index {
     #[inline]
     pub fn set(&mut self, id: usize, p: &[f64]) {
         let dim = self.dim;
-        self.coords[id * dim..(id + 1) * dim].copy_from_slice(&p[..dim]);
+        copy_point(&mut self.coords[id * dim..(id + 1) * dim], &p[..dim]);
         if let Some(g) = &mut self.grid {
             g.update(id, p);
         }

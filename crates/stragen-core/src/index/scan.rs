@@ -94,9 +94,9 @@ impl BlockScan {
     /// Moves point `id` to `p`.
     #[inline]
     pub fn set(&mut self, id: usize, p: &[f64]) {
-        for (a, &v) in p.iter().enumerate().take(self.dim) {
-            let s = self.slot(id, a);
-            self.blocks[s] = v;
+        let first = self.slot(id, 0);
+        for (a, &v) in p[..self.dim].iter().enumerate() {
+            self.blocks[first + a * LANES] = v;
         }
     }
 
