@@ -327,8 +327,15 @@ impl ColumnSpace {
     pub fn move_toward(&self, w: &mut [f64], x: &[f64], rate: f64) {
         if self.linear {
             move_linear(w, x, rate);
-            return;
+        } else {
+            self.move_on_circles(w, x, rate);
         }
+    }
+
+    /// [`ColumnSpace::move_toward`] with a periodic column: apart, so that
+    /// the linear move stays small where the learners inline it.
+    #[inline(never)]
+    fn move_on_circles(&self, w: &mut [f64], x: &[f64], rate: f64) {
         // Topology::toward column by column, the periods looked up flat.
         for ((w, &xv), (&p, &lo)) in w.iter_mut().zip(x).zip(self.periods.iter().zip(&self.lo)) {
             *w = if p > 0.0 {

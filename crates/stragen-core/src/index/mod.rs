@@ -803,11 +803,21 @@ impl Index {
     pub fn set(&mut self, id: usize, p: &[f64]) {
         let dim = self.dim;
         copy_point(&mut self.coords[id * dim..(id + 1) * dim], &p[..dim]);
-        if let Some(g) = &mut self.grid {
-            g.update(id, p);
-        }
+        // The block scan serves alone; a move it follows stays small enough
+        // to inline into every learner's step.
         if let Some(s) = &mut self.scan {
             s.set(id, p);
+        } else if self.grid.is_some() || self.tree.is_some() {
+            self.follow_move(id, p);
+        }
+    }
+
+    /// The grid's or the tree's part of [`Index::set`].
+    #[inline(never)]
+    fn follow_move(&mut self, id: usize, p: &[f64]) {
+        let dim = self.dim;
+        if let Some(g) = &mut self.grid {
+            g.update(id, p);
         }
         if let Some(t) = &mut self.tree {
             t.update(id, p);
