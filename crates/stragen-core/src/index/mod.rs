@@ -1,10 +1,14 @@
 //! Exact nearest-two search over a few columns (the eta group), for a set of
 //! points that grows, shrinks and moves: the nodes of a growing network.
 //!
-//! [`Index`] keeps the points' coordinates in one row-major buffer and answers
-//! by brute force while the set is small; past [`GRID_MIN_POINTS`] points (and
-//! for at most [`GRID_MAX_DIM`] columns) it also maintains a uniform [`Grid`]
-//! and searches it ring by ring with an exact stopping radius. Over
+//! [`Index`] keeps the points' coordinates in one row-major buffer. Over 1
+//! to [`GRID_MAX_DIM`] Euclidean columns it answers, while the set is small,
+//! with a vector brute-force scan ([`BlockScan`], `index/scan.rs`: a second
+//! copy of the coordinates in blocks, AVX2 when the CPU has it), and from
+//! [`scan_max_points`] on (64 to 1536 points by column count and vector
+//! width; docs/design.md, "Maps in 1 to 4 dimensions") it maintains
+//! instead a uniform [`Grid`] and searches it ring by ring with an exact
+//! stopping radius. Over
 //! [`TREE_MIN_DIM`] to [`TREE_MAX_DIM`] Euclidean columns (a 7-joint arm's
 //! angles), where a grid pays `3^d` cells a ring, it maintains instead a
 //! loose k-d tree ([`BoxTree`], `index/tree.rs`) past [`TREE_MIN_POINTS`]
@@ -17,8 +21,8 @@
 //! Under a metric with a periodic column ([`Index::with_metric`]) distances
 //! are [`Metric::sq_dist`] (the shorter arc), and the grid's cells ring
 //! around each periodic axis (`index/wrapped.rs`): still exact, the brute-force
-//! scan's answer bit for bit. Over more than [`GRID_MAX_DIM`] columns with
-//! a periodic one the index scans.
+//! scan's answer bit for bit. Such an index scans (scalar) below
+//! [`GRID_MIN_POINTS`], and over more than [`GRID_MAX_DIM`] columns.
 
 pub(crate) mod scan;
 mod tree;
@@ -27,8 +31,9 @@ mod wrapped;
 pub use scan::{scan_max_points, BlockScan, Width, SCAN_MAX_DIM};
 pub use tree::{BoxTree, TREE_MAX_DIM, TREE_MIN_DIM};
 
-/// Below this many points the brute-force scan wins (measured with
-/// `cargo bench --bench index`; see the README).
+/// Below this many points a wrapped index (a periodic column) scans rather
+/// than keep a grid (measured with `cargo bench --bench index`; see the
+/// README); a Euclidean one hands over at [`scan_max_points`] instead.
 pub const GRID_MIN_POINTS: usize = 64;
 /// Above this many columns a grid pays 3^d cells a ring; the loose k-d
 /// tree (`index/tree.rs`) or the scan instead.

@@ -1,7 +1,7 @@
 //! The block scan: exact nearest-two search by brute force over 1 to 4
 //! columns ([`SCAN_MAX_DIM`]), on vectors, for the small maps where every
 //! point is cheaper to measure than a grid's cells are to walk
-//! (docs/design.md, "The block scan").
+//! (docs/design.md, "Maps in 1 to 4 dimensions").
 //!
 //! **Layout.** The points' coordinates are kept a second time in blocks of
 //! [`LANES`] points, axis by axis inside a block (`x0..x7, y0..y7`, then the
@@ -368,11 +368,11 @@ impl Width {
     }
 }
 
-/// Below this many points, by column count (1 to 4), the block scan on
-/// AVX2 beat the grid in a GNG step, and the baseline scan on SSE2: where
-/// the two cost the same on maps of uniform points capped at 32 to 2048
-/// nodes (docs/design.md, "The block scan"). A grid's query walks `3^d`
-/// cells a ring, so the scan pays longer in more columns.
+/// Where the block scan and the grid cost the same in a GNG step, by
+/// column count (1 to 4), on AVX2 and on the baseline: maps of uniform
+/// points capped at 32 to 2048 nodes (docs/design.md, "Maps in 1 to 4
+/// dimensions"). A grid's query walks `3^d` cells a ring, so the scan
+/// pays longer in more columns.
 const SCAN_MAX_AVX2: [usize; SCAN_MAX_DIM] = [64, 384, 768, 1536];
 const SCAN_MAX_BASELINE: [usize; SCAN_MAX_DIM] = [64, 96, 192, 320];
 
