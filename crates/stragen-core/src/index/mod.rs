@@ -1,10 +1,14 @@
 //! Exact nearest-two search over a few columns (the eta group), for a set of
 //! points that grows, shrinks and moves: the nodes of a growing network.
 //!
-//! [`Index`] keeps the points' coordinates in one row-major buffer and answers
-//! by brute force while the set is small; past [`GRID_MIN_POINTS`] points (and
-//! for at most [`GRID_MAX_DIM`] columns) it also maintains a uniform [`Grid`]
-//! and searches it ring by ring with an exact stopping radius. Over
+//! [`Index`] keeps the points' coordinates in one row-major buffer. Over 1
+//! to [`GRID_MAX_DIM`] Euclidean columns it answers, while the set is small,
+//! with a vector brute-force scan ([`BlockScan`], `index/scan.rs`: a second
+//! copy of the coordinates in blocks, AVX2 when the CPU has it), and from
+//! [`scan_max_points`] on (64 to 1536 points by column count and vector
+//! width; docs/design.md, "Maps in 1 to 4 dimensions") it maintains
+//! instead a uniform [`Grid`] and searches it ring by ring with an exact
+//! stopping radius. Over
 //! [`TREE_MIN_DIM`] to [`TREE_MAX_DIM`] Euclidean columns (a 7-joint arm's
 //! angles), where a grid pays `3^d` cells a ring, it maintains instead a
 //! loose k-d tree ([`BoxTree`], `index/tree.rs`) past [`TREE_MIN_POINTS`]
@@ -17,16 +21,19 @@
 //! Under a metric with a periodic column ([`Index::with_metric`]) distances
 //! are [`Metric::sq_dist`] (the shorter arc), and the grid's cells ring
 //! around each periodic axis (`index/wrapped.rs`): still exact, the brute-force
-//! scan's answer bit for bit. Over more than [`GRID_MAX_DIM`] columns with
-//! a periodic one the index scans.
+//! scan's answer bit for bit. Such an index scans (scalar) below
+//! [`GRID_MIN_POINTS`], and over more than [`GRID_MAX_DIM`] columns.
 
+pub(crate) mod scan;
 mod tree;
 mod wrapped;
 
+pub use scan::{scan_max_points, BlockScan, Width, SCAN_MAX_DIM};
 pub use tree::{BoxTree, TREE_MAX_DIM, TREE_MIN_DIM};
 
-/// Below this many points the brute-force scan wins (measured with
-/// `cargo bench --bench index`; see the README).
+/// Below this many points a wrapped index (a periodic column) scans rather
+/// than keep a grid (measured with `cargo bench --bench index`; see the
+/// README); a Euclidean one hands over at [`scan_max_points`] instead.
 pub const GRID_MIN_POINTS: usize = 64;
 /// Above this many columns a grid pays 3^d cells a ring; the loose k-d
 /// tree (`index/tree.rs`) or the scan instead.
@@ -576,6 +583,25 @@ impl Grid {
     }
 }
 
+/// `dst.copy_from_slice(src)` with fixed-size copies for 1 to 4 values,
+/// which the compiler inlines: a move's copy of a few eta coordinates was a
+/// call of `memmove` (a tenth of a GNG fit on the two-link effector).
+#[inline(always)]
+fn copy_point(dst: &mut [f64], src: &[f64]) {
+    fn copy<const K: usize>(dst: &mut [f64], src: &[f64]) {
+        if let (Some(d), Some(s)) = (dst.first_chunk_mut::<K>(), src.first_chunk::<K>()) {
+            *d = *s;
+        }
+    }
+    match dst.len() {
+        1 => copy::<1>(dst, src),
+        2 => copy::<2>(dst, src),
+        3 => copy::<3>(dst, src),
+        4 => copy::<4>(dst, src),
+        _ => dst.copy_from_slice(src),
+    }
+}
+
 /// A moving point set with exact nearest-two search: brute force while small,
 /// a uniform grid once it is large. Ids are dense, `0..len()`; removal is
 /// swap-with-last, mirroring the network's node store.
@@ -587,6 +613,9 @@ pub struct Index {
     grid_built_at: usize,
     /// The loose k-d tree over 5 to 8 Euclidean columns (`index/tree.rs`).
     tree: Option<BoxTree>,
+    /// The vector scan of a small Euclidean index over 1 to 4 columns
+    /// (`index/scan.rs`); the grid takes over from [`scan_max_points`].
+    scan: Option<BlockScan>,
     /// Whether a grid (or tree) may be used at all (tests force brute force with false).
     allow_grid: bool,
     /// A metric with a periodic column; `None` is Euclidean (the fast path).
@@ -602,6 +631,7 @@ impl Index {
             grid: None,
             grid_built_at: 0,
             tree: None,
+            scan: None,
             allow_grid: true,
             metric: None,
         }
@@ -651,6 +681,7 @@ impl Index {
         self.allow_grid = false;
         self.grid = None;
         self.tree = None;
+        self.scan = None;
         self
     }
 
@@ -698,6 +729,11 @@ impl Index {
         self.tree.is_some()
     }
 
+    /// Whether the vector block scan currently backs the search.
+    pub fn uses_block_scan(&self) -> bool {
+        self.scan.is_some()
+    }
+
     /// Builds, rebuilds or drops the loose k-d tree as the point count
     /// asks (columns 5 to 8, Euclidean, at least `TREE_MIN_POINTS`).
     fn maybe_retree(&mut self) {
@@ -719,8 +755,20 @@ impl Index {
             self.maybe_retree();
             return;
         }
-        let wants =
-            self.allow_grid && self.dim <= GRID_MAX_DIM && self.dim > 0 && n >= GRID_MIN_POINTS;
+        // A small Euclidean index scans on vectors; a wrapped one scans
+        // below GRID_MIN_POINTS (brute_nearest_two_metric).
+        let euclidean = self.allow_grid && self.dim > 0 && self.metric.is_none();
+        let scans = euclidean && n < scan_max_points(self.dim);
+        if !scans {
+            self.scan = None;
+        } else if self.scan.is_none() {
+            self.scan = Some(BlockScan::build(&self.coords, self.dim));
+        }
+        let wants = self.allow_grid
+            && self.dim <= GRID_MAX_DIM
+            && self.dim > 0
+            && n >= GRID_MIN_POINTS
+            && !scans;
         if !wants {
             self.grid = None;
             return;
@@ -748,6 +796,9 @@ impl Index {
         if let Some(t) = &mut self.tree {
             t.insert(id, p);
         }
+        if let Some(s) = &mut self.scan {
+            s.push(p);
+        }
         self.maybe_regrid();
         id
     }
@@ -756,7 +807,20 @@ impl Index {
     #[inline]
     pub fn set(&mut self, id: usize, p: &[f64]) {
         let dim = self.dim;
-        self.coords[id * dim..(id + 1) * dim].copy_from_slice(&p[..dim]);
+        copy_point(&mut self.coords[id * dim..(id + 1) * dim], &p[..dim]);
+        // The block scan serves alone; a move it follows stays small enough
+        // to inline into every learner's step.
+        if let Some(s) = &mut self.scan {
+            s.set(id, p);
+        } else if self.grid.is_some() || self.tree.is_some() {
+            self.follow_move(id, p);
+        }
+    }
+
+    /// The grid's or the tree's part of [`Index::set`].
+    #[inline(never)]
+    fn follow_move(&mut self, id: usize, p: &[f64]) {
+        let dim = self.dim;
         if let Some(g) = &mut self.grid {
             g.update(id, p);
         }
@@ -786,6 +850,9 @@ impl Index {
             }
             t.truncate(last);
         }
+        if let Some(s) = &mut self.scan {
+            s.swap_remove(id);
+        }
         if id != last {
             self.coords
                 .copy_within(last * dim..(last + 1) * dim, id * dim);
@@ -799,6 +866,9 @@ impl Index {
     pub fn nearest_two(&self, q: &[f64]) -> Option<NearestTwo> {
         if let Some(t) = &self.tree {
             return t.nearest_two(q);
+        }
+        if let Some(s) = &self.scan {
+            return s.nearest_two(q);
         }
         match (&self.grid, &self.metric) {
             (Some(g), _) => g.nearest_two(&self.coords, q),
