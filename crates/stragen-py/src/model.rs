@@ -21,7 +21,7 @@ fn parse_method(name: Option<&str>) -> PyResult<Method> {
 }
 
 /// Maps of up to this many nodes plan holding the GIL: a search over them
-/// takes microseconds (docs/design.md, "Long work").
+/// takes microseconds (docs/design.md, "Planning from Python").
 const HELD_PLAN_NODES: usize = 2048;
 
 /// The criterion a plan was asked for, or the planner's default.
