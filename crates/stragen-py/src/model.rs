@@ -30,7 +30,7 @@ fn criterion_or_default<'py>(
     criterion: Option<Bound<'py, PyString>>,
     planner: &MapPlanner,
 ) -> Bound<'py, PyString> {
-    criterion.unwrap_or_else(|| PyString::new(py, planner.default_criterion()))
+    criterion.unwrap_or_else(|| PyString::intern(py, planner.default_criterion()))
 }
 
 /// A non-negative integer argument, refused with a ValueError naming it.

@@ -7,6 +7,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::intern;
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyString};
 use stragen_core::models::Model;
 use stragen_core::plan::{Method, Path, PlanBatch, Target};
@@ -118,8 +119,14 @@ pub fn path_object<'py>(
     method: Method,
     criterion: &Bound<'py, PyString>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let object = py.get_type::<PyAny>();
-    let out = object.call_method1(intern!(py, "__new__"), (&parts.class,))?;
+    // `object.__new__`, looked up once.
+    static NEW_OBJECT: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+    let new_object = NEW_OBJECT.get_or_try_init(py, || {
+        py.get_type::<PyAny>()
+            .getattr(intern!(py, "__new__"))
+            .map(Bound::unbind)
+    })?;
+    let out = new_object.bind(py).call1((&parts.class,))?;
     let fields = out.getattr(intern!(py, "__dict__"))?;
     let fields = fields.downcast::<PyDict>()?;
     let nodes: Vec<i64> = path.nodes.iter().map(|&n| n as i64).collect();
