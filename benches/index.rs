@@ -20,7 +20,11 @@
 #[path = "../crates/stragen-core/tests/common/mod.rs"]
 mod common;
 
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode};
+use criterion::measurement::WallTime;
+use criterion::{
+    black_box, criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion,
+    SamplingMode,
+};
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::time::{Duration, Instant};
@@ -171,6 +175,22 @@ fn panda_clustered(n: usize, seed: u64) -> Vec<f64> {
         .collect()
 }
 
+/// Times `search` on the query rows of `queries` (`dim` columns), one
+/// after the other, round and round.
+fn over_queries<R>(
+    b: &mut criterion::Bencher<'_>,
+    queries: &[f64],
+    dim: usize,
+    mut search: impl FnMut(&[f64]) -> R,
+) {
+    let count = queries.len() / dim;
+    let mut k = 0;
+    b.iter(|| {
+        k = (k + 1) % count;
+        black_box(search(&queries[k * dim..k * dim + dim]))
+    })
+}
+
 fn nearest_two_7d(c: &mut Criterion) {
     let dim = 7;
     let mut group = c.benchmark_group("nearest_two_7d");
@@ -196,13 +216,7 @@ fn nearest_two_7d(c: &mut Criterion) {
                 group.bench_with_input(
                     BenchmarkId::new(format!("{name}_{data}"), n),
                     &n,
-                    |b, _| {
-                        let mut k = 0;
-                        b.iter(|| {
-                            k = (k + 1) % 4096;
-                            black_box(index.nearest_two(&queries[k * dim..k * dim + dim]))
-                        })
-                    },
+                    |b, _| over_queries(b, &queries, dim, |q| index.nearest_two(q)),
                 );
             }
         }
@@ -210,33 +224,27 @@ fn nearest_two_7d(c: &mut Criterion) {
     group.finish();
 }
 
-fn nearest_two_high(c: &mut Criterion) {
-    let mut group = c.benchmark_group("nearest_two_high");
+/// A group of short query benches (0.3 s warm-up, 1 s measured).
+fn quick_group<'a>(c: &'a mut Criterion, name: &str) -> BenchmarkGroup<'a, WallTime> {
+    let mut group = c.benchmark_group(name);
     group
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(1));
+    group
+}
+
+fn nearest_two_high(c: &mut Criterion) {
+    let mut group = quick_group(c, "nearest_two_high");
     for dim in 5..=8 {
         for n in [32usize, 64, 128, 256, 1_000, 10_000, 100_000] {
             let pts = points(n, dim, 1);
             let queries = points(1024, dim, 2);
             let tree = BoxTree::build(&pts, dim);
             group.bench_with_input(BenchmarkId::new(format!("tree_{dim}d"), n), &n, |b, _| {
-                let mut k = 0;
-                b.iter(|| {
-                    k = (k + 1) % 1024;
-                    black_box(tree.nearest_two(&queries[k * dim..k * dim + dim]))
-                })
+                over_queries(b, &queries, dim, |q| tree.nearest_two(q))
             });
             group.bench_with_input(BenchmarkId::new(format!("brute_{dim}d"), n), &n, |b, _| {
-                let mut k = 0;
-                b.iter(|| {
-                    k = (k + 1) % 1024;
-                    black_box(brute_nearest_two(
-                        &pts,
-                        dim,
-                        &queries[k * dim..k * dim + dim],
-                    ))
-                })
+                over_queries(b, &queries, dim, |q| brute_nearest_two(&pts, dim, q))
             });
         }
     }
@@ -244,10 +252,7 @@ fn nearest_two_high(c: &mut Criterion) {
 }
 
 fn scan_vs_grid(c: &mut Criterion) {
-    let mut group = c.benchmark_group("scan_vs_grid");
-    group
-        .warm_up_time(Duration::from_millis(300))
-        .measurement_time(Duration::from_secs(1));
+    let mut group = quick_group(c, "scan_vs_grid");
     for dim in 1..=4 {
         for n in [32usize, 64, 128, 256, 512, 1024, 2048] {
             let pts = points(n, dim, 1);
@@ -255,20 +260,12 @@ fn scan_vs_grid(c: &mut Criterion) {
             let grid = Grid::build(&pts, dim);
             let scan = BlockScan::build(&pts, dim);
             group.bench_with_input(BenchmarkId::new(format!("grid_{dim}d"), n), &n, |b, _| {
-                let mut k = 0;
-                b.iter(|| {
-                    k = (k + 1) % 1024;
-                    black_box(grid.nearest_two(&pts, &queries[k * dim..k * dim + dim]))
-                })
+                over_queries(b, &queries, dim, |q| grid.nearest_two(&pts, q))
             });
             for (name, width) in [("avx2", Width::Avx2), ("baseline", Width::Baseline)] {
                 let id = BenchmarkId::new(format!("scan_{name}_{dim}d"), n);
                 group.bench_with_input(id, &n, |b, _| {
-                    let mut k = 0;
-                    b.iter(|| {
-                        k = (k + 1) % 1024;
-                        black_box(scan.nearest_two_with(&queries[k * dim..k * dim + dim], width))
-                    })
+                    over_queries(b, &queries, dim, |q| scan.nearest_two_with(q, width))
                 });
             }
         }

@@ -80,21 +80,16 @@ class PathBatch(Sequence[Any]):
         if i in self.failures:
             return None
         a, b = int(self.offsets[i]), int(self.offsets[i + 1])
-        # As the binding makes a single plan's Path: its __dict__ filled, the
-        # frozen dataclass's __init__ skipped.
-        path = object.__new__(self._path_class)
-        fields = {
-            "nodes": self.nodes[a:b],
-            "states": self.states[a:b],
-            "length": float(self.lengths[i]),
-            "method": self.method,
-            "criterion": self.criterion,
-            "energies": None if self.energies is None else self.energies[a:b],
-            "groups": self.groups,
-            "periods": self.periods,
-        }
-        object.__setattr__(path, "__dict__", fields)
-        return path
+        return self._path_class(
+            nodes=self.nodes[a:b],
+            states=self.states[a:b],
+            length=float(self.lengths[i]),
+            method=self.method,
+            criterion=self.criterion,
+            energies=None if self.energies is None else self.energies[a:b],
+            groups=self.groups,
+            periods=self.periods,
+        )
 
     def __iter__(self) -> Iterator[Any]:
         return (self[i] for i in range(len(self)))

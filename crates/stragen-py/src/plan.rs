@@ -2,7 +2,7 @@
 
 use crate::arrays::numpy_kind;
 use crate::errors::to_py;
-use numpy::ndarray::{Array2, ArrayView2};
+use numpy::ndarray::ArrayView2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::intern;
@@ -236,13 +236,10 @@ impl FlatPaths {
     /// `(index, exception)`.
     pub fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         let out = PyDict::new(py);
-        let rows = self.nodes.len();
         out.set_item("nodes", self.nodes.into_pyarray(py))?;
         out.set_item("offsets", self.offsets.into_pyarray(py))?;
         out.set_item("lengths", self.lengths.into_pyarray(py))?;
-        let states = Array2::from_shape_vec((rows, self.dim), self.states)
-            .map_err(|e| PyValueError::new_err(format!("path states: {e}")))?;
-        out.set_item("states", states.into_pyarray(py))?;
+        out.set_item("states", crate::arrays::matrix(py, self.states, self.dim))?;
         out.set_item("energies", self.energies.map(|e| e.into_pyarray(py)))?;
         let failures = self
             .failures
