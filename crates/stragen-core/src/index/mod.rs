@@ -24,6 +24,8 @@
 //! scan's answer bit for bit. Such an index scans (scalar) below
 //! [`GRID_MIN_POINTS`], and over more than [`GRID_MAX_DIM`] columns.
 
+mod cells;
+mod lanes;
 pub(crate) mod scan;
 mod tree;
 mod wrapped;
@@ -42,6 +44,8 @@ pub const GRID_MAX_DIM: usize = 4;
 /// `cargo bench --bench index -- nearest_two_high`).
 pub const TREE_MIN_POINTS: usize = 32;
 use crate::geometry::{bounding_box, sq_dist, Metric};
+use cells::Cells;
+use lanes::{LaneSet, Lanes};
 
 /// Target number of points per grid cell (1 measured fastest on the two-link
 /// run, `cargo bench --bench stragen`).
@@ -203,6 +207,42 @@ pub fn brute_nearest(coords: &[f64], dim: usize, q: &[f64]) -> Option<(usize, f6
     best
 }
 
+/// What a grid query has seen: its lanes' best over the cells' buckets,
+/// and the best two of the points spilled past them.
+struct Seen<'a, const K: usize, L> {
+    cells: &'a Cells,
+    q: &'a [f64; K],
+    any_spill: bool,
+    lanes: L,
+    spilled: BestTwo,
+}
+
+impl<'a, const K: usize, L: LaneSet> Seen<'a, K, L> {
+    #[inline(always)]
+    fn new(cells: &'a Cells, q: &'a [f64; K]) -> Self {
+        Seen {
+            cells,
+            q,
+            any_spill: cells.any_spill(),
+            lanes: L::EMPTY,
+            spilled: BestTwo::EMPTY,
+        }
+    }
+
+    /// Takes in the points of cell `c`.
+    #[inline(always)]
+    fn cell(&mut self, c: usize) {
+        let b = self.cells.bucket(c);
+        self.lanes
+            .visit::<K>(self.cells.slots_of::<K>(b), self.q, b);
+        if self.any_spill {
+            let (q, spilled) = (self.q, &mut self.spilled);
+            self.cells
+                .for_spilled(c, |id, p| spilled.offer(sq_dist(p, q), id));
+        }
+    }
+}
+
 /// A uniform grid of cells over a box, each cell listing the ids it holds.
 /// Points outside the box are clamped into its border cells, which keeps the
 /// search exact (the stopping bound treats border cells as unbounded).
@@ -212,8 +252,8 @@ pub struct Grid {
     lo: Vec<f64>,
     cell: f64,
     shape: Vec<usize>,
-    cells: Vec<Vec<u32>>,
-    /// For each id: its cell and its position in that cell's list.
+    cells: Cells,
+    /// For each id: its cell and its position in that cell.
     slot: Vec<(u32, u32)>,
     /// Flat-index offsets of the cells of rings 0..=FAST_RINGS, for queries
     /// whose ring lies wholly inside the grid (no bounds checks needed).
@@ -284,7 +324,7 @@ impl Grid {
             dim,
             lo: lo.to_vec(),
             cell,
-            cells: vec![Vec::new(); n_cells],
+            cells: Cells::new(n_cells, dim),
             slot: Vec::new(),
             ring_offsets: ring_offsets(&shape),
             shape,
@@ -349,35 +389,36 @@ impl Grid {
         if self.slot.len() <= id {
             self.slot.resize(id + 1, (u32::MAX, u32::MAX));
         }
-        self.slot[id] = (c as u32, self.cells[c].len() as u32);
-        self.cells[c].push(id as u32);
+        let pos = self.cells.push(c, id, p);
+        self.slot[id] = (c as u32, pos as u32);
     }
 
     /// Takes id `id` out of its cell.
     pub fn remove(&mut self, id: usize) {
         let (c, pos) = self.slot[id];
-        let list = &mut self.cells[c as usize];
-        list.swap_remove(pos as usize);
-        if let Some(&moved) = list.get(pos as usize) {
-            self.slot[moved as usize].1 = pos;
+        if let Some(moved) = self.cells.remove(c as usize, pos as usize) {
+            self.slot[moved].1 = pos;
         }
         self.slot[id] = (u32::MAX, u32::MAX);
     }
 
-    /// Records that id `id` now sits at `p`; touches the cells only when it
-    /// changed cell.
+    /// Records that id `id` now sits at `p`: its copy in its cell, or a
+    /// move to another cell.
     #[inline]
     pub fn update(&mut self, id: usize, p: &[f64]) {
-        if self.cell_of(p) as u32 != self.slot[id].0 {
+        let (c, pos) = self.slot[id];
+        if self.cell_of(p) as u32 != c {
             self.remove(id);
             self.insert(id, p);
+        } else {
+            self.cells.set(c as usize, pos as usize, p);
         }
     }
 
     /// Renames id `from` to `to` (`to` must be free): the swap-remove fix-up.
     pub fn rename(&mut self, from: usize, to: usize) {
         let (c, pos) = self.slot[from];
-        self.cells[c as usize][pos as usize] = to as u32;
+        self.cells.rename(c as usize, pos as usize, to);
         self.slot[to] = (c, pos);
         self.slot[from] = (u32::MAX, u32::MAX);
     }
@@ -387,8 +428,8 @@ impl Grid {
         self.slot.truncate(n);
     }
 
-    /// Calls `f(id)` for every id in the cells at Chebyshev ring `r` around
-    /// cell `center`. Returns false when the ring lies wholly outside the
+    /// Calls `f(cell)` for every cell at Chebyshev ring `r` around cell
+    /// `center`. Returns false when the ring lies wholly outside the
     /// grid. The last axis is walked as a run of consecutive cells: the whole
     /// run when another axis sits on the ring, else only its two ends.
     #[inline(always)]
@@ -396,7 +437,7 @@ impl Grid {
         &self,
         center: &[usize; K],
         r: usize,
-        mut f: impl FnMut(u32),
+        mut f: impl FnMut(usize),
     ) -> bool {
         let mut lo = [0usize; K];
         let mut hi = [0usize; K];
@@ -421,24 +462,18 @@ impl Grid {
                 outer_on_ring |= center[a].abs_diff(cur[a]) == r;
             }
             base *= row_len;
-            if r == 0 || outer_on_ring {
-                for x in lo[last]..=hi[last] {
-                    for &id in &self.cells[base + x] {
-                        f(id);
-                    }
-                }
+            // The whole run, or its two ends; one call of `f`, which the
+            // compiler then inlines.
+            let c = center[last];
+            let (start, step, count) = if r == 0 || outer_on_ring {
+                (lo[last], 1, hi[last] + 1 - lo[last])
+            } else if c < r {
+                (c + r, 1, usize::from(c + r < row_len))
             } else {
-                let c = center[last];
-                if c >= r {
-                    for &id in &self.cells[base + c - r] {
-                        f(id);
-                    }
-                }
-                if c + r < row_len {
-                    for &id in &self.cells[base + c + r] {
-                        f(id);
-                    }
-                }
+                (c - r, 2 * r, 1 + usize::from(c + r < row_len))
+            };
+            for k in 0..count {
+                f(base + start + k * step);
             }
             // Advance the odometer over the outer axes.
             let mut a = last;
@@ -483,43 +518,85 @@ impl Grid {
         c
     }
 
-    fn nearest_two_k<const K: usize>(&self, coords: &[f64], q: &[f64]) -> Option<NearestTwo> {
+    /// The flat-index offsets of ring `r`'s cells around `center` when the
+    /// ring lies inside the grid and they were precomputed.
+    #[inline(always)]
+    fn inner_ring<const K: usize>(&self, center: &[usize; K], r: usize) -> Option<&[isize]> {
+        (r <= FAST_RINGS && (0..K).all(|a| center[a] >= r && center[a] + r < self.shape[a]))
+            .then(|| self.ring_offsets[r].as_slice())
+    }
+
+    fn nearest_two_k<const K: usize>(&self, q: &[f64]) -> Option<NearestTwo> {
+        #[cfg(target_arch = "x86_64")]
+        if Width::chosen().runs_avx2() {
+            // SAFETY: the CPU has AVX2 (`runs_avx2` checked it).
+            return unsafe { self.nearest_two_avx2::<K>(q) };
+        }
+        self.nearest_two_lanes::<K, Lanes>(q)
+    }
+
+    /// [`Grid::nearest_two_lanes`] on AVX2 registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn nearest_two_avx2<const K: usize>(&self, q: &[f64]) -> Option<NearestTwo> {
+        self.nearest_two_lanes::<K, lanes::avx2::Lanes>(q)
+    }
+
+    /// Ring by ring around the query's cell, each cell's bucket taken in
+    /// lane by lane (`index/lanes.rs`), until no unseen point can be within
+    /// the second distance so far.
+    #[inline(always)]
+    fn nearest_two_lanes<const K: usize, L: LaneSet>(&self, q: &[f64]) -> Option<NearestTwo> {
         let q: &[f64; K] = q.first_chunk()?;
         let center = self.center(q);
-        let mut best = BestTwo::EMPTY;
-        let mut r = 0;
         let flat = center
             .iter()
             .zip(&self.shape)
-            .fold(0, |f, (&c, &n)| f * n + c);
+            .fold(0, |f, (&c, &n)| f * n + c) as isize;
+        let mut seen = Seen::<K, L>::new(&self.cells, q);
+        let mut r = 0;
         loop {
-            if r <= FAST_RINGS && (0..K).all(|a| center[a] >= r && center[a] + r < self.shape[a]) {
-                // The ring lies inside the grid: walk the precomputed offsets.
-                for &off in &self.ring_offsets[r] {
-                    for &id in &self.cells[(flat as isize + off) as usize] {
-                        let id = id as usize;
-                        if let Some(p) = coords[id * K..].first_chunk::<K>() {
-                            best.offer(sq_dist(p, q), id);
-                        }
+            // The ring's cells by their offsets when it lies inside the grid
+            // (no closure there: the lanes stay in registers).
+            let inside = match self.inner_ring(&center, r) {
+                Some(offsets) => {
+                    for &off in offsets {
+                        seen.cell((flat + off) as usize);
                     }
+                    true
                 }
-                let gap = self.covered_gap(q, &center, r);
-                if gap.is_infinite() || best.d2 < gap * gap * (1.0 - 1e-9) {
-                    return best.result();
-                }
-                r += 1;
-                continue;
-            }
-            let inside = self.for_ring(&center, r, |id| {
-                let id = id as usize;
-                if let Some(p) = coords[id * K..].first_chunk::<K>() {
-                    best.offer(sq_dist(p, q), id);
-                }
-            });
+                None => self.for_ring(&center, r, |c| seen.cell(c)),
+            };
+            let lanes = seen.lanes.values();
+            let cut = lanes.second(&seen.spilled);
             let gap = self.covered_gap(q, &center, r);
             // Unseen points are at least `gap` away; the margin keeps rounding
             // from hiding an exact tie with a lower id.
-            if !inside || gap.is_infinite() || best.d2 < gap * gap * (1.0 - 1e-9) {
+            if !inside || gap.is_infinite() || cut < gap * gap * (1.0 - 1e-9) {
+                let mut best = seen.spilled;
+                if lanes.names_all(cut) {
+                    lanes.offer_smallest(cut, &self.cells, &mut best);
+                } else {
+                    for ring in 0..=r {
+                        let mut offer = |c: usize| {
+                            lanes::offer_within::<K>(
+                                &self.cells,
+                                self.cells.bucket(c),
+                                q,
+                                cut,
+                                &mut best,
+                            );
+                        };
+                        match self.inner_ring(&center, ring) {
+                            Some(offsets) => {
+                                offsets.iter().for_each(|&off| offer((flat + off) as usize))
+                            }
+                            None => {
+                                self.for_ring(&center, ring, offer);
+                            }
+                        }
+                    }
+                }
                 return best.result();
             }
             r += 1;
@@ -535,11 +612,12 @@ impl Grid {
         let mut r = 0;
         loop {
             let mut hit = false;
-            let inside = self.for_ring(&center, r, |id| {
-                let id = id as usize;
-                if let Some(p) = coords[id * K..].first_chunk::<K>() {
-                    hit |= sq_dist(p, q) <= r2;
-                }
+            let inside = self.for_ring(&center, r, |c| {
+                self.cells.for_each_id(c, |id| {
+                    if let Some(p) = coords[id * K..].first_chunk::<K>() {
+                        hit |= sq_dist(p, q) <= r2;
+                    }
+                });
             });
             if hit {
                 return true;
@@ -558,10 +636,10 @@ impl Grid {
             return self.nearest_two_wrapped(coords, q, m);
         }
         match self.dim {
-            1 => self.nearest_two_k::<1>(coords, q),
-            2 => self.nearest_two_k::<2>(coords, q),
-            3 => self.nearest_two_k::<3>(coords, q),
-            4 => self.nearest_two_k::<4>(coords, q),
+            1 => self.nearest_two_k::<1>(q),
+            2 => self.nearest_two_k::<2>(q),
+            3 => self.nearest_two_k::<3>(q),
+            4 => self.nearest_two_k::<4>(q),
             _ => brute_nearest_two(coords, self.dim, q),
         }
     }
@@ -995,6 +1073,79 @@ pub(crate) mod tests {
             assert_eq!(fast.nearest_two(&p), slow.nearest_two(&p), "step {step}");
         }
         assert!(fast.uses_grid());
+    }
+
+    /// The flat grid (`index/cells.rs`, `index/lanes.rs`) on both vector
+    /// widths against brute force, 1 to 4 columns: lattice points full of
+    /// exact ties and duplicates, a cluster that spills cells past their
+    /// slots, then random moves (within and across cells), removals and
+    /// inserts, with queries near the points, on the lattice and outside.
+    #[test]
+    fn the_flat_grid_answers_as_brute_force_at_both_widths() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(21);
+        for dim in 1..=4 {
+            for baseline in [false, true] {
+                scan::force_baseline(baseline);
+                let mut pts = random_points(400, dim, dim as u64, Some(1.0));
+                // A tight cluster: far more points than slots in a few cells.
+                pts.extend(
+                    random_points(200, dim, 50 + dim as u64, None)
+                        .iter()
+                        .map(|v| v * 1e-3),
+                );
+                let mut grid = Grid::build(&pts, dim);
+                let mut spilled = 0;
+                for step in 0..3000 {
+                    let n = pts.len() / dim;
+                    let id = rng.random_range(0..n);
+                    let p: Vec<f64> = match rng.random_range(0..3) {
+                        0 => (0..dim)
+                            .map(|_| rng.random_range(-3i32..6) as f64)
+                            .collect(),
+                        1 => pts[id * dim..(id + 1) * dim]
+                            .iter()
+                            .map(|v| v + rng.random_range(-0.3..0.3))
+                            .collect(),
+                        _ => (0..dim).map(|_| rng.random_range(-0.002..0.002)).collect(),
+                    };
+                    match rng.random_range(0..6) {
+                        0 if n > 3 => {
+                            // Swap-remove, as the index does.
+                            let last = n - 1;
+                            grid.remove(id);
+                            if id != last {
+                                grid.rename(last, id);
+                                pts.copy_within(last * dim..(last + 1) * dim, id * dim);
+                            }
+                            grid.truncate(last);
+                            pts.truncate(last * dim);
+                        }
+                        1 => {
+                            grid.insert(n, &p);
+                            pts.extend_from_slice(&p);
+                        }
+                        _ => {
+                            grid.update(id, &p);
+                            pts[id * dim..(id + 1) * dim].copy_from_slice(&p);
+                        }
+                    }
+                    spilled += usize::from(grid.cells.any_spill());
+                    let far: Vec<f64> = p.iter().map(|v| v * 7.0 + 30.0).collect();
+                    for q in [&p, &far] {
+                        assert_eq!(
+                            grid.nearest_two(&pts, q),
+                            brute_nearest_two(&pts, dim, q),
+                            "dim {dim}, baseline {baseline}, step {step}"
+                        );
+                    }
+                }
+                assert!(
+                    spilled > 1000,
+                    "dim {dim}: cells spilled in {spilled} steps"
+                );
+            }
+        }
+        scan::force_baseline(false);
     }
 
     #[test]

@@ -359,7 +359,7 @@ impl Width {
     /// Whether this width runs the AVX2 version here: asked for, on a CPU
     /// that has it (`is_x86_feature_detected` caches the answer).
     #[inline(always)]
-    fn runs_avx2(self) -> bool {
+    pub(super) fn runs_avx2(self) -> bool {
         #[cfg(target_arch = "x86_64")]
         if self == Width::Avx2 {
             return std::arch::is_x86_feature_detected!("avx2");

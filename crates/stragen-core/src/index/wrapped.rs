@@ -14,6 +14,7 @@
 //! wrapping a value, so that a point that rounding put in the next cell
 //! cannot be missed.
 
+use super::cells::Cells;
 use super::{
     periods_of, ring_offsets, sq_dist_wrapped, BestTwo, Grid, NearestTwo, FAST_RINGS, MAX_CELLS,
     TARGET_PER_CELL,
@@ -118,7 +119,7 @@ impl Grid {
             dim,
             lo: lo.to_vec(),
             cell,
-            cells: vec![Vec::new(); n_cells],
+            cells: Cells::new(n_cells, dim),
             slot: Vec::new(),
             // For rings that wrap nowhere (the common case); the others
             // are walked by `for_wrapped_ring`.
@@ -224,22 +225,19 @@ impl Grid {
             let c = center[last];
             if r == 0 || outer_on_ring {
                 for o in lo[last]..=hi[last] {
-                    for &id in &self.cells[base + self.step(last, c, o)] {
-                        f(id);
-                    }
+                    self.cells
+                        .for_each_id(base + self.step(last, c, o), |id| f(id as u32));
                 }
             } else {
                 // Only the ends of the run are on the ring; they are
                 // distinct cells (the offsets name each cell once).
                 if lo[last] == -ri {
-                    for &id in &self.cells[base + self.step(last, c, -ri)] {
-                        f(id);
-                    }
+                    self.cells
+                        .for_each_id(base + self.step(last, c, -ri), |id| f(id as u32));
                 }
                 if hi[last] == ri {
-                    for &id in &self.cells[base + self.step(last, c, ri)] {
-                        f(id);
-                    }
+                    self.cells
+                        .for_each_id(base + self.step(last, c, ri), |id| f(id as u32));
                 }
             }
             let mut a = last;
@@ -341,12 +339,12 @@ impl Grid {
                 // The ring wraps nowhere and lies inside the grid: its cells
                 // are the unwrapped ring's, walked by precomputed offsets.
                 for &off in &self.ring_offsets[r] {
-                    for &id in &self.cells[(flat as isize + off) as usize] {
-                        let id = id as usize;
-                        if let Some(p) = coords[id * K..].first_chunk::<K>() {
-                            best.offer(sq_dist(p), id);
-                        }
-                    }
+                    self.cells
+                        .for_each_id((flat as isize + off) as usize, |id| {
+                            if let Some(p) = coords[id * K..].first_chunk::<K>() {
+                                best.offer(sq_dist(p), id);
+                            }
+                        });
                 }
             } else {
                 let any = self.for_wrapped_ring(&center, r, |id| {
