@@ -7,8 +7,9 @@
 //! copy of the coordinates in blocks, AVX2 when the CPU has it), and from
 //! [`scan_max_points`] on (64 to 1536 points by column count and vector
 //! width; docs/design.md, "Maps in 1 to 4 dimensions") it maintains
-//! instead a uniform [`Grid`] and searches it ring by ring with an exact
-//! stopping radius. Over
+//! instead a uniform [`Grid`], whose cells hold their points in place
+//! (`index/cells.rs`), and searches it ring by ring, four points at a time
+//! (`index/lanes.rs`), with an exact stopping radius. Over
 //! [`TREE_MIN_DIM`] to [`TREE_MAX_DIM`] Euclidean columns (a 7-joint arm's
 //! angles), where a grid pays `3^d` cells a ring, it maintains instead a
 //! loose k-d tree ([`BoxTree`], `index/tree.rs`) past [`TREE_MIN_POINTS`]
@@ -243,7 +244,8 @@ impl<'a, const K: usize, L: LaneSet> Seen<'a, K, L> {
     }
 }
 
-/// A uniform grid of cells over a box, each cell listing the ids it holds.
+/// A uniform grid of cells over a box, each holding its points' ids and a
+/// copy of their coordinates (`index/cells.rs`).
 /// Points outside the box are clamped into its border cells, which keeps the
 /// search exact (the stopping bound treats border cells as unbounded).
 #[derive(Debug, Clone)]
@@ -567,6 +569,12 @@ impl Grid {
                 }
                 None => self.for_ring(&center, r, |c| seen.cell(c)),
             };
+            if r == 0 && inside {
+                // About one point a cell: the query's cell alone seldom
+                // decides, and a later stop is as exact.
+                r = 1;
+                continue;
+            }
             let lanes = seen.lanes.values();
             let cut = lanes.second(&seen.spilled);
             let gap = self.covered_gap(q, &center, r);
