@@ -23,15 +23,35 @@ where
     I: Fn() -> S + Sync + Send,
     F: Fn(&mut S, &[f64], &mut [T]) + Sync,
 {
+    per_block(q, dof, width, 1, fill, init, f)
+}
+
+/// [`per_row`] by blocks: `f(scratch, q_rows, out_rows)` gets `rows`
+/// consecutive configurations (fewer in the last block), for models that
+/// pose several at once.
+pub(crate) fn per_block<T, S, I, F>(
+    q: &[f64],
+    dof: usize,
+    width: usize,
+    rows: usize,
+    fill: T,
+    init: I,
+    f: F,
+) -> Vec<T>
+where
+    T: Copy + Send + Sync,
+    I: Fn() -> S + Sync + Send,
+    F: Fn(&mut S, &[f64], &mut [T]) + Sync,
+{
     let n = q.len().checked_div(dof).unwrap_or(0);
     let mut out = filled(n * width, fill);
     if width == 0 || dof == 0 {
         return out;
     }
-    out.par_chunks_mut(width)
-        .zip(q.par_chunks(dof))
-        .with_min_len(MIN_LEN)
-        .for_each_init(init, |s, (o, row)| f(s, row, o));
+    out.par_chunks_mut(width * rows)
+        .zip(q.par_chunks(dof * rows))
+        .with_min_len(MIN_LEN.div_ceil(rows))
+        .for_each_init(init, |s, (o, block)| f(s, block, o));
     out
 }
 

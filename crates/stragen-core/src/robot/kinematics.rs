@@ -9,10 +9,14 @@
 //! periodic joints, batched FK) is written once against the trait; see
 //! `docs/robots.md`, "URDF chains".
 
-use super::batch::per_row;
+use super::batch::{per_block, per_row};
 use super::dh::Joint;
 use super::pose::Pose;
 use crate::error::{check_finite, Result, StragenError};
+
+/// Configurations per [`Kinematics::effectors`] call in batched `fk`: the
+/// AVX2 lanes of a DH chain.
+pub const FK_BLOCK: usize = 4;
 
 /// A kinematic model of an arm: `dof` joint variables, `n_frames` poses per
 /// configuration, one of which (with a fixed offset) is the effector.
@@ -48,6 +52,15 @@ pub trait Kinematics: Sync {
     /// storing the frames): what batched [`Kinematics::fk`] computes.
     fn effector_only(&self, q: &[f64], scratch: &mut [Pose]) -> Pose {
         self.effector(q, scratch)
+    }
+
+    /// Effector poses of up to [`FK_BLOCK`] configurations (`q` row-major,
+    /// `dof` values each, unchecked), written row-major into `out` (16
+    /// values each): a model may pose a full block at once (SIMD lanes).
+    fn effectors(&self, q: &[f64], scratch: &mut [Pose], out: &mut [f64]) {
+        for (row, o) in q.chunks_exact(self.dof()).zip(out.chunks_exact_mut(16)) {
+            self.effector_only(row, scratch).write_row_major(o);
+        }
     }
 
     /// Checks row-major configurations `q` (`dof` values per row, all
@@ -126,8 +139,14 @@ pub trait Kinematics: Sync {
         self.check_q("q", q)?;
         let k = self.n_frames();
         let init = || vec![Pose::identity(); k];
-        Ok(per_row(q, self.dof(), 16, 0.0, init, |poses, row, out| {
-            self.effector_only(row, poses).write_row_major(out);
-        }))
+        Ok(per_block(
+            q,
+            self.dof(),
+            16,
+            FK_BLOCK,
+            0.0,
+            init,
+            |poses, rows, out| self.effectors(rows, poses, out),
+        ))
     }
 }

@@ -6,6 +6,7 @@
 //!   joint limits, a walk over the frames, batched FK);
 //! - [`dh`]: one table row ([`DhRow`]), the joint type and the convention;
 //! - [`pose`]: a rigid pose and the exact per-row update the chain applies;
+//!   `pose4` holds four at once for the chain's AVX2 `fk`;
 //! - [`chain`]: the validated DH chain ([`Chain`]) and its batched kinematics;
 //! - [`urdf`]: a URDF description read with `urdf-rs` and validated
 //!   ([`UrdfModel`]);
@@ -43,6 +44,8 @@ pub mod kinematics;
 pub mod links;
 pub mod mesh;
 pub mod pose;
+#[cfg(target_arch = "x86_64")]
+mod pose4;
 pub mod pose_ik;
 pub mod scene;
 pub mod scene_solid;
