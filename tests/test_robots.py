@@ -347,6 +347,22 @@ def test_bad_q(q, error, match):
     assert issubclass(error, ValueError)
 
 
+def test_fk_and_frames_name_the_first_non_finite_row_and_joint():
+    # fk and frames leave the finiteness check to the core (one pass over q,
+    # not two); the error is the one the numpy check gives.
+    robot = Puma560.corke()
+    q = np.zeros((5000, 6))
+    q[3001, 3] = np.inf
+    q[4000, 0] = np.nan
+    want = r"^q holds a non-finite joint value \(inf\) at row 3001, joint 4$"
+    for method in (robot.fk, robot.frames):
+        for arr in (q, np.asfortranarray(q), q[::-1][::-1]):
+            with pytest.raises(NonFiniteError, match=want):
+                method(arr)
+    with pytest.raises(NonFiniteError, match=r"\(nan\) at row 0, joint 6$"):
+        robot.fk([0.0] * 5 + [np.nan])
+
+
 @pytest.mark.parametrize(
     "kwargs, match",
     [

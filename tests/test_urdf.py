@@ -243,7 +243,9 @@ def test_bad_choices_are_refused(tmp_path):
     robot = load_robot(path)
     with pytest.raises(ShapeError):
         robot.fk(np.zeros((3, 5)))
-    with pytest.raises(NonFiniteError):
+    with pytest.raises(NonFiniteError, match=r"^q holds a non-finite joint value \(nan\) at row 0, joint 1$"):
         robot.frames([np.nan, 0.0])
+    with pytest.raises(NonFiniteError, match=r"\(-inf\) at row 2, joint 2$"):
+        robot.fk([[0.0, 0.0], [0.0, 0.0], [0.0, -np.inf]])
     with pytest.raises(InvalidParameterError, match="not a link"):
         UrdfRobot(path, landmarks={"x": "nowhere"})

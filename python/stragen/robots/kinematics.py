@@ -11,7 +11,7 @@ live in :mod:`stragen.robots.statics`, the change of convention in
 from __future__ import annotations
 
 import copy
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -23,21 +23,23 @@ from stragen.robots import conventions, statics
 from stragen.robots.links import CONVENTIONS, FULL_CIRCLE, Landmark, Link
 from stragen.robots.solves_ik import SolvesIk
 
-__all__ = ["DHRobot", "as_configurations", "BLOCK"]
+__all__ = ["DHRobot", "as_configurations", "core_checked", "BLOCK"]
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 
 
-def as_configurations(q: ArrayLike, dof: int) -> tuple[FloatArray, bool]:
+def as_configurations(q: ArrayLike, dof: int, finite: bool = True) -> tuple[FloatArray, bool]:
     """Validate joint variables ``q``; return them as ``(N, dof)`` and whether ``q`` was 1-D.
+
+    ``finite=False`` leaves the finiteness to the caller (see
+    :func:`core_checked`).
 
     Raises
     ------
     ShapeError, NonFiniteError, InvalidParameterError
         ``q`` of the wrong shape or number of joints, non-finite or not numeric.
     """
-    """Validate ``q``; return it as ``(N, dof)`` and whether it was 1-D."""
     try:
         arr = np.asarray(q, dtype=np.float64)
     except (TypeError, ValueError):
@@ -50,13 +52,28 @@ def as_configurations(q: ArrayLike, dof: int) -> tuple[FloatArray, bool]:
             f"q must have shape (N, {dof}) or ({dof},) for this {dof}-joint "
             f"robot, got {np.shape(q)}"
         )
-    if not np.all(np.isfinite(arr)):
+    if finite and not np.all(np.isfinite(arr)):
         rows, cols = np.nonzero(~np.isfinite(arr))
         raise NonFiniteError(
             f"q holds a non-finite joint value ({arr[rows[0], cols[0]]}) at row {int(rows[0])}, "
             f"joint {int(cols[0]) + 1}"
         )
     return arr, single
+
+
+def core_checked(call: Callable[[FloatArray], FloatArray], arr: FloatArray) -> FloatArray:
+    """``call(arr)``, a core method that checks ``arr`` is finite, on ``(N, dof)`` configurations.
+
+    The core's check replaces the numpy pass of :func:`as_configurations`
+    (one pass over ``q``, not two; docs/design.md, "Robots"); its
+    ``NonFiniteError`` is raised again with the message naming the row and
+    joint that the other methods give.
+    """
+    try:
+        return call(arr)
+    except NonFiniteError:
+        as_configurations(arr, arr.shape[1])
+        raise
 
 
 def _transform(value: ArrayLike | None, what: str) -> FloatArray:
@@ -391,8 +408,8 @@ class DHRobot(SolvesIk):
             ``q`` of the wrong shape or number of joints, non-finite or not
             numeric.
         """
-        arr, single = self._check_q(q)
-        out = self._chain.frames(arr)
+        arr, single = as_configurations(q, self.dof, finite=False)
+        out = core_checked(self._chain.frames, arr)
         return out[0] if single else out
 
     def fk(self, q: ArrayLike) -> FloatArray:
@@ -419,8 +436,8 @@ class DHRobot(SolvesIk):
         ``q`` is read in place, in parallel, with the GIL released: do not
         write to it from another thread during the call.
         """
-        arr, single = self._check_q(q)
-        out = self._chain.fk(arr)
+        arr, single = as_configurations(q, self.dof, finite=False)
+        out = core_checked(self._chain.fk, arr)
         return out[0] if single else out
 
     def joint_positions(self, q: ArrayLike) -> FloatArray:

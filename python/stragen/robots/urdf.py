@@ -33,7 +33,7 @@ import numpy.typing as npt
 from stragen import _core, checks
 from stragen.exceptions import FileFormatError, InvalidParameterError
 from stragen.robots.joint_limits import DEFAULT_AMAX, JointLimits, read_limits, shipped_limits
-from stragen.robots.kinematics import BLOCK, as_configurations
+from stragen.robots.kinematics import BLOCK, as_configurations, core_checked
 from stragen.robots.links import Landmark
 from stragen.robots.solves_ik import SolvesIk
 
@@ -428,8 +428,8 @@ class UrdfRobot(SolvesIk):
             ``q`` of the wrong shape or number of joints, non-finite or not
             numeric.
         """
-        arr, single = self._check_q(q)
-        out = self._chain.frames(arr)
+        arr, single = as_configurations(q, self.dof, finite=False)
+        out = core_checked(self._chain.frames, arr)
         return out[0] if single else out
 
     def fk(self, q: ArrayLike) -> FloatArray:
@@ -449,8 +449,8 @@ class UrdfRobot(SolvesIk):
         ShapeError, NonFiniteError, InvalidParameterError
             As :meth:`frames`.
         """
-        arr, single = self._check_q(q)
-        out = self._chain.fk(arr)
+        arr, single = as_configurations(q, self.dof, finite=False)
+        out = core_checked(self._chain.fk, arr)
         return out[0] if single else out
 
     def _blocks(self, n: int) -> Iterator[slice]:
