@@ -566,4 +566,32 @@ mod tests {
             }
         }
     }
+
+    /// `fk` checks finiteness while it poses: the error names the first
+    /// non-finite value (row and joint) wherever it lies, in a full block or
+    /// the short last one, at any number of threads.
+    #[test]
+    fn fk_names_the_first_non_finite_value() {
+        let mut r = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(13);
+        let chain = random_chain(&mut r, 6, Convention::Standard, true);
+        let pool = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+        };
+        for (row, col) in [(0, 0), (517, 4), (1002, 5)] {
+            let mut q: Vec<f64> = (0..1003 * 6).map(|_| r.random_range(-3.0..3.0)).collect();
+            q[row * 6 + col] = f64::NAN;
+            q[1001 * 6 + 2] = f64::INFINITY; // later: not the one named
+            let want = StragenError::NonFinite {
+                what: "q".into(),
+                row: row.min(1001),
+                col: if row < 1001 { col } else { 2 },
+            };
+            for threads in [1, 3] {
+                assert_eq!(pool(threads).install(|| chain.fk(&q)), Err(want.clone()));
+            }
+        }
+    }
 }

@@ -13,6 +13,19 @@ use super::batch::{per_block, per_row};
 use super::dh::Joint;
 use super::pose::Pose;
 use crate::error::{check_finite, Result, StragenError};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Checks that `q` holds whole configurations of `dof` values.
+fn check_shape(what: &str, q: &[f64], dof: usize) -> Result<()> {
+    if !q.len().is_multiple_of(dof) {
+        return Err(StragenError::Shape {
+            what: what.into(),
+            got: format!("{} values", q.len()),
+            expected: format!("(N, {dof}): a multiple of {dof} joint values"),
+        });
+    }
+    Ok(())
+}
 
 /// Configurations per [`Kinematics::effectors`] call in batched `fk`: the
 /// AVX2 lanes of a DH chain.
@@ -70,16 +83,9 @@ pub trait Kinematics: Sync {
     /// [`StragenError::Shape`] when the length is not a multiple of `dof`;
     /// [`StragenError::NonFinite`] naming the first bad row and joint.
     fn check_q(&self, what: &str, q: &[f64]) -> Result<usize> {
-        let dof = self.dof();
-        if !q.len().is_multiple_of(dof) {
-            return Err(StragenError::Shape {
-                what: what.into(),
-                got: format!("{} values", q.len()),
-                expected: format!("(N, {dof}): a multiple of {dof} joint values"),
-            });
-        }
-        check_finite(what, q, dof)?;
-        Ok(q.len() / dof)
+        check_shape(what, q, self.dof())?;
+        check_finite(what, q, self.dof())?;
+        Ok(q.len() / self.dof())
     }
 
     /// Checks that every configuration lies within the joint limits
@@ -136,17 +142,30 @@ pub trait Kinematics: Sync {
     /// # Errors
     /// As [`Kinematics::check_q`].
     fn fk(&self, q: &[f64]) -> Result<Vec<f64>> {
-        self.check_q("q", q)?;
+        check_shape("q", q, self.dof())?;
         let k = self.n_frames();
         let init = || vec![Pose::identity(); k];
-        Ok(per_block(
+        // Finiteness is checked where each block is read anyway: a pass of
+        // its own over q was a serial 3% of `fk`. Non-finite values only
+        // make non-finite poses, which the error then discards.
+        let finite = AtomicBool::new(true);
+        let out = per_block(
             q,
             self.dof(),
             16,
             FK_BLOCK,
             0.0,
             init,
-            |poses, rows, out| self.effectors(rows, poses, out),
-        ))
+            |poses, rows, out| {
+                if !rows.iter().fold(true, |ok, v| ok & v.is_finite()) {
+                    finite.store(false, Ordering::Relaxed);
+                }
+                self.effectors(rows, poses, out)
+            },
+        );
+        if !finite.into_inner() {
+            self.check_q("q", q)?; // names the first bad row and joint
+        }
+        Ok(out)
     }
 }
