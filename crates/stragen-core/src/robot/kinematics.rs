@@ -9,10 +9,27 @@
 //! periodic joints, batched FK) is written once against the trait; see
 //! `docs/robots.md`, "URDF chains".
 
-use super::batch::per_row;
+use super::batch::{per_block, per_row};
 use super::dh::Joint;
 use super::pose::Pose;
 use crate::error::{check_finite, Result, StragenError};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Checks that `q` holds whole configurations of `dof` values.
+fn check_shape(what: &str, q: &[f64], dof: usize) -> Result<()> {
+    if !q.len().is_multiple_of(dof) {
+        return Err(StragenError::Shape {
+            what: what.into(),
+            got: format!("{} values", q.len()),
+            expected: format!("(N, {dof}): a multiple of {dof} joint values"),
+        });
+    }
+    Ok(())
+}
+
+/// Configurations per [`Kinematics::effectors`] call in batched `fk`: the
+/// AVX2 lanes of a DH chain.
+pub const FK_BLOCK: usize = 4;
 
 /// A kinematic model of an arm: `dof` joint variables, `n_frames` poses per
 /// configuration, one of which (with a fixed offset) is the effector.
@@ -50,6 +67,15 @@ pub trait Kinematics: Sync {
         self.effector(q, scratch)
     }
 
+    /// Effector poses of up to [`FK_BLOCK`] configurations (`q` row-major,
+    /// `dof` values each, unchecked), written row-major into `out` (16
+    /// values each): a model may pose a full block at once (SIMD lanes).
+    fn effectors(&self, q: &[f64], scratch: &mut [Pose], out: &mut [f64]) {
+        for (row, o) in q.chunks_exact(self.dof()).zip(out.chunks_exact_mut(16)) {
+            self.effector_only(row, scratch).write_row_major(o);
+        }
+    }
+
     /// Checks row-major configurations `q` (`dof` values per row, all
     /// finite); returns the number of rows. `what` names the input.
     ///
@@ -57,16 +83,9 @@ pub trait Kinematics: Sync {
     /// [`StragenError::Shape`] when the length is not a multiple of `dof`;
     /// [`StragenError::NonFinite`] naming the first bad row and joint.
     fn check_q(&self, what: &str, q: &[f64]) -> Result<usize> {
-        let dof = self.dof();
-        if !q.len().is_multiple_of(dof) {
-            return Err(StragenError::Shape {
-                what: what.into(),
-                got: format!("{} values", q.len()),
-                expected: format!("(N, {dof}): a multiple of {dof} joint values"),
-            });
-        }
-        check_finite(what, q, dof)?;
-        Ok(q.len() / dof)
+        check_shape(what, q, self.dof())?;
+        check_finite(what, q, self.dof())?;
+        Ok(q.len() / self.dof())
     }
 
     /// Checks that every configuration lies within the joint limits
@@ -123,11 +142,30 @@ pub trait Kinematics: Sync {
     /// # Errors
     /// As [`Kinematics::check_q`].
     fn fk(&self, q: &[f64]) -> Result<Vec<f64>> {
-        self.check_q("q", q)?;
+        check_shape("q", q, self.dof())?;
         let k = self.n_frames();
         let init = || vec![Pose::identity(); k];
-        Ok(per_row(q, self.dof(), 16, 0.0, init, |poses, row, out| {
-            self.effector_only(row, poses).write_row_major(out);
-        }))
+        // Finiteness is checked where each block is read anyway: a pass of
+        // its own over q was a serial 3% of `fk`. Non-finite values only
+        // make non-finite poses, which the error then discards.
+        let finite = AtomicBool::new(true);
+        let out = per_block(
+            q,
+            self.dof(),
+            16,
+            FK_BLOCK,
+            0.0,
+            init,
+            |poses, rows, out| {
+                if !rows.iter().fold(true, |ok, v| ok & v.is_finite()) {
+                    finite.store(false, Ordering::Relaxed);
+                }
+                self.effectors(rows, poses, out)
+            },
+        );
+        if !finite.into_inner() {
+            self.check_q("q", q)?; // names the first bad row and joint
+        }
+        Ok(out)
     }
 }
