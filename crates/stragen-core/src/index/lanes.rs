@@ -18,6 +18,7 @@
 //! the answer is the scalar search's bit for bit, ties included.
 
 use super::cells::{Cells, SLOTS};
+use super::scan::block_sq;
 use super::BestTwo;
 
 /// The lanes' state while a query visits cells: [`Lanes`] itself on the
@@ -69,7 +70,7 @@ impl Lanes {
     /// Takes in the points of bucket `b` (its `slots`, `K` columns).
     #[inline(always)]
     pub(super) fn visit<const K: usize>(&mut self, slots: &[f64], q: &[f64; K], b: usize) {
-        let s = bucket_sq::<K>(slots, q);
+        let s = block_sq::<K, SLOTS>(slots, q);
         let b = b as f64;
         for (j, &d) in s.iter().enumerate() {
             let (m1, m2) = (self.m1[j], self.m2[j]);
@@ -134,28 +135,12 @@ pub(super) fn offer_within<const K: usize>(
     cut: f64,
     best: &mut BestTwo,
 ) {
-    let s = bucket_sq::<K>(cells.slots(b), q);
+    let s = block_sq::<K, SLOTS>(cells.slots(b), q);
     for (j, &d) in s.iter().enumerate() {
         if d <= cut {
             best.offer(d, cells.slot_id(b, j));
         }
     }
-}
-
-/// The squared distances from `q` of a bucket's slots, lane by lane: each
-/// the sum of [`crate::geometry::sq_dist`], term for term in its order.
-#[inline(always)]
-fn bucket_sq<const K: usize>(slots: &[f64], q: &[f64; K]) -> [f64; SLOTS] {
-    let mut s = [0.0f64; SLOTS];
-    for (a, &qa) in q.iter().enumerate() {
-        if let Some(col) = slots[a * SLOTS..].first_chunk::<SLOTS>() {
-            for (s, &x) in s.iter_mut().zip(col) {
-                let d = x - qa;
-                *s += d * d;
-            }
-        }
-    }
-    s
 }
 
 /// [`Lanes`] in AVX2 registers.

@@ -168,7 +168,7 @@ impl BlockScan {
         let mut lanes = LaneBest::EMPTY;
         let mut block_no = 0.0f64;
         for block in self.blocks.chunks_exact(K * LANES) {
-            let s = block_sq::<K>(block, q);
+            let s = block_sq::<K, LANES>(block, q);
             let LaneBest { m1, m2, at } = &mut lanes;
             for j in 0..LANES {
                 let d = s[j];
@@ -212,7 +212,7 @@ impl BlockScan {
         let cut = sec[0];
         if m2.iter().fold(false, |any, &d| any | (d <= cut)) {
             for (b, block) in self.blocks.chunks_exact(K * LANES).enumerate() {
-                let s = block_sq::<K>(block, q);
+                let s = block_sq::<K, LANES>(block, q);
                 if s.iter().fold(false, |any, &d| any | (d <= cut)) {
                     for (j, &d) in s.iter().enumerate() {
                         if d <= cut {
@@ -253,13 +253,15 @@ impl LaneBest {
     };
 }
 
-/// The squared distances from `q` of a block's points, lane by lane: each
-/// the sum of [`crate::geometry::sq_dist`], term for term in its order.
+/// The squared distances from `q` of a block's `N` points, laid out
+/// column by column (`N` values a column), lane by lane: each the sum of
+/// [`crate::geometry::sq_dist`], term for term in its order. Also the
+/// grid's buckets' (`index/lanes.rs`).
 #[inline(always)]
-fn block_sq<const K: usize>(block: &[f64], q: &[f64; K]) -> [f64; LANES] {
-    let mut s = [0.0f64; LANES];
+pub(super) fn block_sq<const K: usize, const N: usize>(block: &[f64], q: &[f64; K]) -> [f64; N] {
+    let mut s = [0.0f64; N];
     for (a, &qa) in q.iter().enumerate() {
-        if let Some(col) = block[a * LANES..].first_chunk::<LANES>() {
+        if let Some(col) = block[a * N..].first_chunk::<N>() {
             for (s, &x) in s.iter_mut().zip(col) {
                 let d = x - qa;
                 *s += d * d;
