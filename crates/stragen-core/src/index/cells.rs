@@ -77,14 +77,16 @@ impl Cells {
         self.bucket_of[c] as usize
     }
 
-    /// Bucket `b`'s slots: `dim` columns of [`SLOTS`] coordinates.
-    #[inline(always)]
-    pub(super) fn slots(&self, b: usize) -> &[f64] {
+    /// Bucket `b`'s slots: `dim` columns of [`SLOTS`] coordinates (the
+    /// tests' view at any `dim`; the search reads [`Cells::slots_of`]).
+    #[cfg(test)]
+    fn slots(&self, b: usize) -> &[f64] {
         let at = b * self.dim * SLOTS;
         &self.coords[at..at + self.dim * SLOTS]
     }
 
-    /// [`Cells::slots`] for points of `K` columns.
+    /// Bucket `b`'s slots, points of `K` columns: `K` columns of
+    /// [`SLOTS`] coordinates.
     #[inline(always)]
     pub(super) fn slots_of<const K: usize>(&self, b: usize) -> &[f64] {
         let at = b * K * SLOTS;

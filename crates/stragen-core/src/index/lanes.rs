@@ -135,7 +135,7 @@ pub(super) fn offer_within<const K: usize>(
     cut: f64,
     best: &mut BestTwo,
 ) {
-    let s = block_sq::<K, SLOTS>(cells.slots(b), q);
+    let s = block_sq::<K, SLOTS>(cells.slots_of::<K>(b), q);
     for (j, &d) in s.iter().enumerate() {
         if d <= cut {
             best.offer(d, cells.slot_id(b, j));

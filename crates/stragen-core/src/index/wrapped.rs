@@ -191,7 +191,7 @@ impl Grid {
         &self,
         center: &[usize; K],
         r: usize,
-        mut f: impl FnMut(u32),
+        mut f: impl FnMut(usize),
     ) -> bool {
         let ri = r as isize;
         let mut lo = [0isize; K];
@@ -225,19 +225,18 @@ impl Grid {
             let c = center[last];
             if r == 0 || outer_on_ring {
                 for o in lo[last]..=hi[last] {
-                    self.cells
-                        .for_each_id(base + self.step(last, c, o), |id| f(id as u32));
+                    self.cells.for_each_id(base + self.step(last, c, o), &mut f);
                 }
             } else {
                 // Only the ends of the run are on the ring; they are
                 // distinct cells (the offsets name each cell once).
                 if lo[last] == -ri {
                     self.cells
-                        .for_each_id(base + self.step(last, c, -ri), |id| f(id as u32));
+                        .for_each_id(base + self.step(last, c, -ri), &mut f);
                 }
                 if hi[last] == ri {
                     self.cells
-                        .for_each_id(base + self.step(last, c, ri), |id| f(id as u32));
+                        .for_each_id(base + self.step(last, c, ri), &mut f);
                 }
             }
             let mut a = last;
@@ -348,7 +347,6 @@ impl Grid {
                 }
             } else {
                 let any = self.for_wrapped_ring(&center, r, |id| {
-                    let id = id as usize;
                     if let Some(p) = coords[id * K..].first_chunk::<K>() {
                         best.offer(sq_dist(p), id);
                     }
