@@ -9,9 +9,20 @@
 //! and compared in the tests), summed in the same order, but the nearest
 //! nodes are carried from one record to the next by a [`NearestCache`], so a
 //! record costs a few distances a sample instead of two searches.
+//!
+//! When the network learns in min-max units on the validation columns
+//! themselves (STRAGEN's effector), the raw nearest node is read from the
+//! learning search whenever the spans prove it: a raw distance is a learning
+//! distance scaled column by column by the spans, so it lies between the
+//! smallest and the largest span times the learning distance. A node nearer
+//! than the smallest span times the bound on every other node is the raw
+//! nearest too, by a margin far above rounding (no tie can arise inside
+//! it), and its raw distance is computed as a fresh search computes it.
 
 use crate::geometry::Metric;
 use crate::graph::Network;
+use crate::geometry::sq_dist;
+use crate::index::brute_nearest_two;
 use crate::metrics::{mean_nearest_distance, mean_winner_distance};
 use crate::nearest_cache::NearestCache;
 use crate::normalize::MinMax;
@@ -19,6 +30,49 @@ use crate::normalize::MinMax;
 /// Above this many samples the caches (about 40 bytes a sample) are not
 /// kept: every record searches afresh.
 const MAX_CACHED_SAMPLES: usize = 1 << 20;
+/// Samples a record may search one by one, over every node, when the spans
+/// do not prove their raw nearest; past this the raw cache answers the
+/// record.
+const UNPROVED_SEARCHES: usize = 32;
+/// Relative margin of the proof (rounding is below 1e-15 relative).
+const PROOF_MARGIN: f64 = 1e-9;
+
+/// The spans of the validation columns, when the network learns on them in
+/// min-max units under the Euclidean distance: a raw distance is at least
+/// `smallest` and at most `largest` times the learning one, within `slack`
+/// (raw units) for rounding.
+#[derive(Debug, Clone)]
+struct Spans {
+    smallest: f64,
+    largest: f64,
+    slack: f64,
+}
+
+impl Spans {
+    fn new(scale: &MinMax, cols: &[usize]) -> Option<Spans> {
+        // Constant columns add nothing to either distance.
+        let spans: Vec<f64> = cols.iter().map(|&c| scale.span[c]).filter(|&s| s > 0.0).collect();
+        let smallest = spans.iter().copied().fold(f64::INFINITY, f64::min);
+        let largest = spans.iter().copied().fold(0.0, f64::max);
+        // Raw coordinates are within lo + span * [0, 1] (nodes move inside
+        // the data's box): rounding far below 1e-9 of their size.
+        let size: f64 = cols.iter().map(|&c| scale.lo[c].abs() + scale.span[c]).sum();
+        (smallest.is_finite() && largest.is_finite() && size.is_finite()).then_some(Spans {
+            smallest,
+            largest,
+            slack: PROOF_MARGIN * size,
+        })
+    }
+
+    /// Whether a node at learning distance `d` (squared: `d_sq`) from a
+    /// sample, every other node at least `lb` away, is its raw nearest.
+    #[inline]
+    fn proves(&self, d_sq: f64, lb: f64) -> bool {
+        let near = d_sq.sqrt() * self.largest * (1.0 + PROOF_MARGIN) + self.slack;
+        let far = lb * self.smallest * (1.0 - PROOF_MARGIN) - self.slack;
+        near < far
+    }
+}
 
 /// The history's validation samples and what is carried between records.
 #[derive(Debug, Clone)]
@@ -33,6 +87,14 @@ pub struct HistoryError {
     /// Nearest on the validation columns in raw units; `None` when that is
     /// the network's own search (learning in raw units on those columns).
     raw: Option<NearestCache>,
+    /// When the raw nearest may be proved from the learning search.
+    spans: Option<Spans>,
+    /// The raw nearest of each sample, when proved: (node id, squared
+    /// distance), as [`NearestCache::answer`].
+    proved: Vec<(u32, f64)>,
+    /// Records whose raw nearest nodes were all proved or searched one by
+    /// one (the tests check the proof is taken).
+    proved_records: usize,
     /// The network's own winner: nearest on eta in learning units.
     learn: NearestCache,
     /// The samples on the validation columns, raw units (row-major).
@@ -66,6 +128,7 @@ impl HistoryError {
                 .collect()
         };
         let naive = rows.len() > MAX_CACHED_SAMPLES;
+        let mut spans_of = None;
         let (raw_queries, learn_cache, raw_cache) = if naive {
             (Vec::new(), NearestCache::new(Vec::new(), eta.len()), None)
         } else {
@@ -74,6 +137,8 @@ impl HistoryError {
             // network's search is too.
             let shared = scale.is_none() && cols == eta && metric.is_none();
             let raw_cache = (!shared).then(|| NearestCache::new(raw_queries.clone(), cols.len()));
+            let spans = scale.filter(|_| cols == eta && metric.is_none());
+            spans_of = spans.and_then(|s| Spans::new(s, cols));
             let learn_queries = if shared {
                 raw_queries.clone()
             } else {
@@ -91,6 +156,9 @@ impl HistoryError {
             rows,
             naive,
             raw: raw_cache,
+            spans: spans_of,
+            proved: Vec::new(),
+            proved_records: 0,
             learn: learn_cache,
             raw_queries,
             raw_nodes: Vec::new(),
@@ -135,8 +203,15 @@ impl HistoryError {
                     .map(|&c| scale.map_or(w[c], |s| s.inverse_value(c, w[c]))),
             );
         }
+        let proved = self.prove_raw(kc);
         let nearest = match &mut self.raw {
+            _ if proved => {
+                self.proved_records += 1;
+                &self.proved
+            }
             Some(raw) => {
+                // Skipping updates leaves the cache right: its bounds hold
+                // from the points it last saw, however far back.
                 raw.update(&self.raw_nodes, net.serials(), None);
                 raw.answer()
             }
@@ -171,6 +246,37 @@ impl HistoryError {
         (total / m, won / m)
     }
 
+    /// Fills `self.proved` with every sample's raw nearest node (over
+    /// `self.raw_nodes`, `kc` columns) from the learning search's answer and
+    /// bound, searching the few it does not prove over every node; false
+    /// when there are no spans or too many are not proved.
+    fn prove_raw(&mut self, kc: usize) -> bool {
+        let Some(spans) = &self.spans else {
+            return false;
+        };
+        let (nodes, queries) = (&self.raw_nodes, &self.raw_queries);
+        self.proved.clear();
+        let mut unproved = 0;
+        for (s, &(n, d_sq)) in self.learn.answer().iter().enumerate() {
+            let q = &queries[s * kc..(s + 1) * kc];
+            let answer = if n != u32::MAX && spans.proves(d_sq, self.learn.bound(s)) {
+                let i = n as usize;
+                (n, sq_dist(&nodes[i * kc..(i + 1) * kc], q))
+            } else {
+                unproved += 1;
+                if unproved > UNPROVED_SEARCHES {
+                    return false;
+                }
+                match brute_nearest_two(nodes, kc, q) {
+                    Some(nt) => (nt.first as u32, nt.first_sq),
+                    None => (u32::MAX, f64::NAN),
+                }
+            };
+            self.proved.push(answer);
+        }
+        true
+    }
+
     /// The naive twin: a fresh search for every sample.
     fn fresh(
         &self,
@@ -199,13 +305,28 @@ mod tests {
 
     /// Every record equals the naive twin's, bit for bit: shared search
     /// (raw units, validation columns = eta), validation columns apart from
-    /// eta, and normalised learning units.
+    /// eta, and normalised learning units, on columns of unlike spans (the
+    /// raw cache answers) and of spans within 1 % (the raw nearest is
+    /// mostly proved from the learning search, the rest searched).
     #[test]
     fn records_equal_the_naive_twin() {
+        for spans in [[1.0, 3.0, 0.5, 8.0], [1.0, 1.01, 0.5, 8.0]] {
+            let proved = records_equal_the_naive_twin_on(spans);
+            if spans[1] < 2.0 {
+                assert!(proved > 20, "{proved} of 40 records proved");
+            }
+        }
+    }
+
+    /// [`records_equal_the_naive_twin`] on uniform data of column spans
+    /// `spans`; the records of the normalised Euclidean case whose raw
+    /// nearest nodes were proved.
+    fn records_equal_the_naive_twin_on(spans: [f64; 4]) -> usize {
         let dim = 4;
+        let mut proved = 0;
         let mut r = Xoshiro256PlusPlus::seed_from_u64(5);
         let raw: Vec<f64> = (0..2000 * dim)
-            .map(|i| r.random_range(0.0..1.0) * [1.0, 3.0, 0.5, 8.0][i % dim])
+            .map(|i| r.random_range(0.0..1.0) * spans[i % dim])
             .collect();
         let scale = MinMax::fit(&raw, dim);
         let norm = scale.forward(&raw);
@@ -268,9 +389,13 @@ mod tests {
                 assert_eq!(
                     (got.0.to_bits(), got.1.to_bits()),
                     (want.0.to_bits(), want.1.to_bits()),
-                    "cols {cols:?}, eta {eta:?}, normalize {normalize}, periodic {periodic}, record {record}"
+                    "spans {spans:?}, cols {cols:?}, eta {eta:?}, normalize {normalize}, periodic {periodic}, record {record}"
                 );
             }
+            if normalize && !periodic && cols == eta {
+                proved = fast.proved_records;
+            }
         }
+        proved
     }
 }

@@ -144,6 +144,12 @@ impl NearestCache {
         &self.queries[s * self.k..(s + 1) * self.k]
     }
 
+    /// A lower bound on the distance from query `s` to every point other
+    /// than its answer, at the last update (-inf: none known).
+    pub fn bound(&self, s: usize) -> f64 {
+        self.slots[s].lb
+    }
+
     /// What the last update did.
     pub fn stats(&self) -> CacheStats {
         self.stats
