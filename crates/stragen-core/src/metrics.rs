@@ -92,6 +92,10 @@ impl History {
     }
 }
 
+/// Largest copy of the babbling columns [`babbling_rows`] makes (larger
+/// data is read in place): 8 MiB, a million rows of one column.
+const COPIED_COLUMNS_MAX_BYTES: usize = 8 << 20;
+
 /// Rows drawn by `iterations` Motor-Babbling steps over the given columns
 /// (thesis 6.1.2: validation samples come from the MB procedure).
 pub fn babbling_rows(
@@ -102,6 +106,12 @@ pub fn babbling_rows(
     q: usize,
     seed: u64,
 ) -> Vec<usize> {
+    // Small data: the columns copied, so that a draw takes its candidates
+    // four at a time (`candidate_scan.rs`); the same rows.
+    let n = data.len() / dim.max(1);
+    if (1..=4).contains(&cols.len()) && n * cols.len() * 8 <= COPIED_COLUMNS_MAX_BYTES {
+        return babbling_rows_of(select_cols(data, dim, cols), cols.len(), iterations, q, seed);
+    }
     // In place: the columns are not copied (twice, as the training's
     // babbling keeps them) for a few draws out of a large data set.
     let mut mb = BabblingInPlace::new(data, dim, cols, q);
@@ -381,6 +391,20 @@ pub fn e2(nodes: &[f64], data: &[f64], dim: usize, cols: &[usize], v: f64) -> f6
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Small data is drawn from a copy of its columns, on vectors: the rows
+    /// of the in-place sampler, for 1 to 5 columns (5: in place).
+    #[test]
+    fn validation_rows_of_copied_columns_are_the_in_place_rows() {
+        let dim = 6;
+        let data: Vec<f64> = (0..900 * dim).map(|i| ((i * 7919) % 113) as f64 / 9.0).collect();
+        for cols in [&[3][..], &[0, 5], &[4, 1, 2], &[0, 1, 2, 3], &[5, 4, 3, 2, 1]] {
+            let mut mb = BabblingInPlace::new(&data, dim, cols, 100);
+            let mut r = rng(77);
+            let want: Vec<usize> = (0..2000).map(|_| mb.next(&mut r)).collect();
+            assert_eq!(babbling_rows(&data, dim, cols, 2000, 100, 77), want, "{cols:?}");
+        }
+    }
 
     #[test]
     fn the_model_winner_is_searched_under_the_model_metric() {

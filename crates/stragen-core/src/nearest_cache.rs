@@ -279,6 +279,13 @@ impl NearestCache {
         if !above(slot.lb, thresh) || self.added.len() > ADDED {
             return None;
         }
+        // Every unchecked node moved at most `rest`, every checked one at
+        // least that: when even `rest` can bring a node near, the walk
+        // below ends in a search whatever the checks find. Decided now,
+        // before any of them.
+        if !above((slot.lb - rest) * (1.0 - SLACK), thresh) {
+            return None;
+        }
         let mut lb = slot.lb;
         // Checked nodes compare squared distances: no root a check.
         let thresh_sq = thresh * thresh;
