@@ -903,6 +903,19 @@ impl Index {
         }
     }
 
+    /// [`Index::set`] for a point of `K` (the index's) columns, with the
+    /// copies of fixed size.
+    #[inline(always)]
+    pub fn set_fixed<const K: usize>(&mut self, id: usize, p: &[f64; K]) {
+        debug_assert_eq!(K, self.dim);
+        self.coords[id * K..(id + 1) * K].copy_from_slice(p);
+        if let Some(s) = &mut self.scan {
+            s.set_fixed(id, p);
+        } else if self.grid.is_some() || self.tree.is_some() {
+            self.follow_move(id, p);
+        }
+    }
+
     /// The grid's or the tree's part of [`Index::set`].
     #[inline(never)]
     fn follow_move(&mut self, id: usize, p: &[f64]) {

@@ -100,6 +100,15 @@ impl BlockScan {
         }
     }
 
+    /// [`BlockScan::set`] for a point of `K` (the scan's) columns.
+    #[inline(always)]
+    pub fn set_fixed<const K: usize>(&mut self, id: usize, p: &[f64; K]) {
+        let first = (id / LANES * K) * LANES + id % LANES;
+        for (a, &v) in p.iter().enumerate() {
+            self.blocks[first + a * LANES] = v;
+        }
+    }
+
     /// Removes point `id`; the last point takes id `id`.
     pub fn swap_remove(&mut self, id: usize) {
         let last = self.len - 1;
