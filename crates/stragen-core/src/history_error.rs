@@ -19,9 +19,9 @@
 //! nearest too, by a margin far above rounding (no tie can arise inside
 //! it), and its raw distance is computed as a fresh search computes it.
 
+use crate::geometry::sq_dist;
 use crate::geometry::Metric;
 use crate::graph::Network;
-use crate::geometry::sq_dist;
 use crate::index::brute_nearest_two;
 use crate::metrics::{mean_nearest_distance, mean_winner_distance};
 use crate::nearest_cache::NearestCache;
@@ -51,12 +51,19 @@ struct Spans {
 impl Spans {
     fn new(scale: &MinMax, cols: &[usize]) -> Option<Spans> {
         // Constant columns add nothing to either distance.
-        let spans: Vec<f64> = cols.iter().map(|&c| scale.span[c]).filter(|&s| s > 0.0).collect();
+        let spans: Vec<f64> = cols
+            .iter()
+            .map(|&c| scale.span[c])
+            .filter(|&s| s > 0.0)
+            .collect();
         let smallest = spans.iter().copied().fold(f64::INFINITY, f64::min);
         let largest = spans.iter().copied().fold(0.0, f64::max);
         // Raw coordinates are within lo + span * [0, 1] (nodes move inside
         // the data's box): rounding far below 1e-9 of their size.
-        let size: f64 = cols.iter().map(|&c| scale.lo[c].abs() + scale.span[c]).sum();
+        let size: f64 = cols
+            .iter()
+            .map(|&c| scale.lo[c].abs() + scale.span[c])
+            .sum();
         (smallest.is_finite() && largest.is_finite() && size.is_finite()).then_some(Spans {
             smallest,
             largest,

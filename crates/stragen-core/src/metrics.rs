@@ -110,7 +110,13 @@ pub fn babbling_rows(
     // four at a time (`candidate_scan.rs`); the same rows.
     let n = data.len() / dim.max(1);
     if (1..=4).contains(&cols.len()) && n * cols.len() * 8 <= COPIED_COLUMNS_MAX_BYTES {
-        return babbling_rows_of(select_cols(data, dim, cols), cols.len(), iterations, q, seed);
+        return babbling_rows_of(
+            select_cols(data, dim, cols),
+            cols.len(),
+            iterations,
+            q,
+            seed,
+        );
     }
     // In place: the columns are not copied (twice, as the training's
     // babbling keeps them) for a few draws out of a large data set.
@@ -397,12 +403,24 @@ mod tests {
     #[test]
     fn validation_rows_of_copied_columns_are_the_in_place_rows() {
         let dim = 6;
-        let data: Vec<f64> = (0..900 * dim).map(|i| ((i * 7919) % 113) as f64 / 9.0).collect();
-        for cols in [&[3][..], &[0, 5], &[4, 1, 2], &[0, 1, 2, 3], &[5, 4, 3, 2, 1]] {
+        let data: Vec<f64> = (0..900 * dim)
+            .map(|i| ((i * 7919) % 113) as f64 / 9.0)
+            .collect();
+        for cols in [
+            &[3][..],
+            &[0, 5],
+            &[4, 1, 2],
+            &[0, 1, 2, 3],
+            &[5, 4, 3, 2, 1],
+        ] {
             let mut mb = BabblingInPlace::new(&data, dim, cols, 100);
             let mut r = rng(77);
             let want: Vec<usize> = (0..2000).map(|_| mb.next(&mut r)).collect();
-            assert_eq!(babbling_rows(&data, dim, cols, 2000, 100, 77), want, "{cols:?}");
+            assert_eq!(
+                babbling_rows(&data, dim, cols, 2000, 100, 77),
+                want,
+                "{cols:?}"
+            );
         }
     }
 

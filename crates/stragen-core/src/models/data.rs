@@ -77,16 +77,63 @@ impl Data {
 
     /// A hash of the layout and of every value's bits: equal data, equal
     /// fingerprint (how `partial_fit` checks it continues on the same data).
+    /// The values go through a multiply-rotate mix, a few instructions
+    /// each (SipHash a value at a time was 2 % of a 40k GNG fit); the
+    /// fingerprint is never stored, so its function may change.
     pub fn fingerprint(&self) -> u64 {
         use std::hash::{Hash, Hasher};
         let mut h = std::collections::hash_map::DefaultHasher::new();
         self.layout.hash(&mut h);
-        self.raw.iter().for_each(|v| v.to_bits().hash(&mut h));
+        let mut mix = 0u64;
+        for v in self.raw.iter() {
+            mix = (mix ^ v.to_bits())
+                .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                .rotate_left(29);
+        }
+        (mix, self.raw.len()).hash(&mut h);
         h.finish()
     }
 
     /// The column groups.
     pub fn layout(&self) -> &Layout {
         &self.layout
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::Group;
+
+    fn data(raw: Vec<f64>) -> Data {
+        let layout = Layout::new(
+            3,
+            vec![Group {
+                name: "a".into(),
+                cols: vec![0, 1, 2],
+            }],
+        )
+        .unwrap();
+        Data::new(raw, layout).unwrap()
+    }
+
+    /// Equal data, equal fingerprint; any one value changed by one bit, two
+    /// values swapped, or a row more, another.
+    #[test]
+    fn the_fingerprint_follows_every_value() {
+        let raw: Vec<f64> = (0..300).map(|i| (i as f64 * 0.37).sin()).collect();
+        let base = data(raw.clone()).fingerprint();
+        assert_eq!(data(raw.clone()).fingerprint(), base);
+        for i in [0, 1, 150, 299] {
+            let mut other = raw.clone();
+            other[i] = f64::from_bits(other[i].to_bits() ^ 1);
+            assert_ne!(data(other).fingerprint(), base, "value {i}");
+        }
+        let mut swapped = raw.clone();
+        swapped.swap(10, 11);
+        assert_ne!(data(swapped).fingerprint(), base);
+        let mut longer = raw.clone();
+        longer.extend([0.0; 3]);
+        assert_ne!(data(longer).fingerprint(), base);
     }
 }
