@@ -81,7 +81,9 @@ fn main() {
         for _ in 0..rounds {
             let a = fit_ms(model, 500, &data);
             let b = fit_ms(model, 0, &data);
-            (on.push(a), off.push(b), ratio.push(a / b));
+            on.push(a);
+            off.push(b);
+            ratio.push(a / b);
         }
         let (on, off, ratio) = (sorted(on), sorted(off), sorted(ratio));
         let (q1, mid, q3) = (rounds / 4, rounds / 2, 3 * rounds / 4);
