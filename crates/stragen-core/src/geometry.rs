@@ -363,7 +363,7 @@ impl ColumnSpace {
 /// and its neighbours, several hundred thousand moves a fit, where the
 /// loop of run-time length cost about 90 instructions a 6-column move).
 #[inline(always)]
-fn move_linear(w: &mut [f64], x: &[f64], rate: f64) {
+pub(crate) fn move_linear(w: &mut [f64], x: &[f64], rate: f64) {
     #[inline(always)]
     fn fixed<const D: usize>(w: &mut [f64], x: &[f64], rate: f64) {
         if let (Some(w), Some(x)) = (w.first_chunk_mut::<D>(), x.first_chunk::<D>()) {

@@ -329,6 +329,39 @@ impl Network {
         self.sync_index(i);
     }
 
+    /// [`Network::move_toward`] for each node of `ids` in turn (a winner's
+    /// neighbours): the same moves, with what each move looks up (the
+    /// space's topology, the eta columns, the index's kind) taken once for
+    /// all of them on a linear space over 1 to 4 eta columns.
+    pub fn move_all_toward(&mut self, ids: &[u32], x: &[f64], rate: f64) {
+        if self.space.is_linear() && self.index.scans_only() {
+            match self.eta.len() {
+                1 => return self.move_all_fixed::<1>(ids, x, rate),
+                2 => return self.move_all_fixed::<2>(ids, x, rate),
+                3 => return self.move_all_fixed::<3>(ids, x, rate),
+                4 => return self.move_all_fixed::<4>(ids, x, rate),
+                _ => {}
+            }
+        }
+        for &i in ids {
+            self.move_toward(i as usize, x, rate);
+        }
+    }
+
+    #[inline(always)]
+    fn move_all_fixed<const K: usize>(&mut self, ids: &[u32], x: &[f64], rate: f64) {
+        let dim = self.dim;
+        let eta: [usize; K] = std::array::from_fn(|j| self.eta[j]);
+        for &i in ids {
+            let i = i as usize;
+            let w = &mut self.weights[i * dim..(i + 1) * dim];
+            crate::geometry::move_linear(w, x, rate);
+            let p: [f64; K] = std::array::from_fn(|j| w[eta[j]]);
+            self.moves[i] = self.moves[i].saturating_add(1);
+            self.index.set_fixed(i, &p);
+        }
+    }
+
     /// Hands node `i`'s eta coordinates to the index: gathered into a
     /// fixed-size array for 1 to 4 eta columns (a GNG fit moves nodes
     /// some 200 000 times, and the loops of run-time length cost about
@@ -726,6 +759,66 @@ mod tests {
             net.connect(a, b);
         }
         net
+    }
+
+    /// Moving a node list at once is moving its nodes one by one: the same
+    /// weights, move counts and search answers, on 1 to 5 eta columns of
+    /// 6-column nodes (1 to 4 take the fixed-size path), repeated ids
+    /// included, and on a periodic column (one by one).
+    #[test]
+    fn moving_a_node_list_is_moving_each_node() {
+        use crate::geometry::Topology;
+        let mut r = crate::sampling::rng(4);
+        let point = |r: &mut crate::sampling::Rng| -> Vec<f64> {
+            (0..6)
+                .map(|_| crate::sampling::unit(r) * 4.0 - 2.0)
+                .collect()
+        };
+        for (k, periodic) in [
+            (1, false),
+            (2, false),
+            (3, false),
+            (4, false),
+            (5, false),
+            (2, true),
+        ] {
+            let eta: Vec<usize> = (0..k).map(|j| (2 * j + 1) % 6).collect();
+            let mut one = Network::new(6, eta);
+            if periodic {
+                let mut t = vec![Topology::Linear; 6];
+                t[1] = Topology::periodic(1.5).unwrap();
+                one = one.with_space(ColumnSpace::new(t, vec![-2.0; 6]).unwrap());
+            }
+            for _ in 0..40 {
+                one.add_node(&point(&mut r), None);
+            }
+            let mut all = one.clone();
+            for _ in 0..30 {
+                let ids: Vec<u32> = (0..5)
+                    .map(|_| crate::sampling::below(&mut r, 40) as u32)
+                    .collect();
+                let x = point(&mut r);
+                for &i in &ids {
+                    one.move_toward(i as usize, &x, 0.3);
+                }
+                all.move_all_toward(&ids, &x, 0.3);
+            }
+            let bits = |n: &Network| {
+                n.all_weights()
+                    .iter()
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&one), bits(&all), "k {k}, periodic {periodic}");
+            assert!((0..40).all(|i| one.moves(i) == all.moves(i)), "k {k}");
+            for _ in 0..50 {
+                let q: Vec<f64> = (0..k)
+                    .map(|_| crate::sampling::unit(&mut r) * 4.0 - 2.0)
+                    .collect();
+                assert_eq!(one.nearest_two(&q), all.nearest_two(&q), "k {k}");
+            }
+            all.check_invariants().unwrap();
+        }
     }
 
     #[test]

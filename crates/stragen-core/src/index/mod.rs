@@ -903,6 +903,13 @@ impl Index {
         }
     }
 
+    /// Whether the index searches by the block scan alone (a move is then
+    /// two copies of the point, no grid or tree to update).
+    #[inline]
+    pub fn scans_only(&self) -> bool {
+        self.scan.is_some() && self.grid.is_none() && self.tree.is_none()
+    }
+
     /// [`Index::set`] for a point of `K` (the index's) columns, with the
     /// copies of fixed size.
     #[inline(always)]

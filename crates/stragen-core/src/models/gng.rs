@@ -579,9 +579,7 @@ impl Trainer {
         self.nb.clear();
         self.nb.extend(net.adjacency(s1).iter().map(|&(n, _)| n));
         net.move_toward(s1, xi, p.eps_b);
-        for &n in &self.nb {
-            net.move_toward(n as usize, xi, p.eps_n);
-        }
+        net.move_all_toward(&self.nb, xi, p.eps_n);
         // Steps 7-8.
         self.ages.age_and_prune(net, s1, p.max_age);
         if let Some(tree) = &mut self.largest {
