@@ -39,13 +39,14 @@ const PROOF_MARGIN: f64 = 1e-9;
 
 /// The spans of the validation columns, when the network learns on them in
 /// min-max units under the Euclidean distance: a raw distance is at least
-/// `smallest` and at most `largest` times the learning one, within `slack`
-/// (raw units) for rounding.
+/// `smallest` and at most `largest` times the learning one, within rounding.
 #[derive(Debug, Clone)]
 struct Spans {
     smallest: f64,
     largest: f64,
-    slack: f64,
+    /// Per validation column, `|lo| + span`: the size of the data's raw
+    /// coordinates (the validation samples are rows of that data).
+    size: Vec<f64>,
 }
 
 impl Spans {
@@ -58,25 +59,40 @@ impl Spans {
             .collect();
         let smallest = spans.iter().copied().fold(f64::INFINITY, f64::min);
         let largest = spans.iter().copied().fold(0.0, f64::max);
-        // Raw coordinates are within lo + span * [0, 1] (nodes move inside
-        // the data's box): rounding far below 1e-9 of their size.
-        let size: f64 = cols
+        let size: Vec<f64> = cols
             .iter()
             .map(|&c| scale.lo[c].abs() + scale.span[c])
-            .sum();
-        (smallest.is_finite() && largest.is_finite() && size.is_finite()).then_some(Spans {
+            .collect();
+        let finite =
+            smallest.is_finite() && largest.is_finite() && size.iter().all(|s| s.is_finite());
+        finite.then_some(Spans {
             smallest,
             largest,
-            slack: PROOF_MARGIN * size,
+            size,
         })
     }
 
+    /// The absolute slack of the proof over `nodes` (raw, `size.len()`
+    /// columns): 1e-9 of the coordinates' size, the data's or a node's
+    /// past it, where rounding is below 1e-15 of it.
+    fn slack(&self, nodes: &[f64]) -> f64 {
+        let k = self.size.len();
+        let mut size = self.size.clone();
+        for node in nodes.chunks_exact(k.max(1)) {
+            for (s, &v) in size.iter_mut().zip(node) {
+                *s = s.max(v.abs());
+            }
+        }
+        PROOF_MARGIN * size.iter().sum::<f64>()
+    }
+
     /// Whether a node at learning distance `d` (squared: `d_sq`) from a
-    /// sample, every other node at least `lb` away, is its raw nearest.
+    /// sample, every other node at least `lb` away, is its raw nearest,
+    /// given the record's `slack` ([`Spans::slack`]).
     #[inline]
-    fn proves(&self, d_sq: f64, lb: f64) -> bool {
-        let near = d_sq.sqrt() * self.largest * (1.0 + PROOF_MARGIN) + self.slack;
-        let far = lb * self.smallest * (1.0 - PROOF_MARGIN) - self.slack;
+    fn proves(&self, d_sq: f64, lb: f64, slack: f64) -> bool {
+        let near = d_sq.sqrt() * self.largest * (1.0 + PROOF_MARGIN) + slack;
+        let far = lb * self.smallest * (1.0 - PROOF_MARGIN) - slack;
         near < far
     }
 }
@@ -262,11 +278,14 @@ impl HistoryError {
             return false;
         };
         let (nodes, queries) = (&self.raw_nodes, &self.raw_queries);
+        // An infinite coordinate makes it infinite (nothing is proved); a
+        // NaN one is skipped here as by both searches.
+        let slack = spans.slack(nodes);
         self.proved.clear();
         let mut unproved = 0;
         for (s, &(n, d_sq)) in self.learn.answer().iter().enumerate() {
             let q = &queries[s * kc..(s + 1) * kc];
-            let answer = if n != u32::MAX && spans.proves(d_sq, self.learn.bound(s)) {
+            let answer = if n != u32::MAX && spans.proves(d_sq, self.learn.bound(s), slack) {
                 let i = n as usize;
                 (n, sq_dist(&nodes[i * kc..(i + 1) * kc], q))
             } else {
