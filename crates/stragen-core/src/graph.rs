@@ -364,8 +364,8 @@ impl Network {
 
     /// Hands node `i`'s eta coordinates to the index: gathered into a
     /// fixed-size array for 1 to 4 eta columns (a GNG fit moves nodes
-    /// some 200 000 times, and the loops of run-time length cost about
-    /// half of each move's instructions).
+    /// some 200 000 times, and the loops of run-time length cost about a
+    /// quarter of each move's instructions: 159 against 122).
     #[inline]
     fn sync_index(&mut self, i: usize) {
         match self.eta.len() {
