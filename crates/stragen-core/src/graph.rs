@@ -348,6 +348,9 @@ impl Network {
         }
     }
 
+    /// The eta columns are read once for the list and each node's weights
+    /// sliced once: calling [`Network::sync_fixed`] a node instead cost
+    /// 3 M of a 40k GNG fit's 72 M instructions.
     #[inline(always)]
     fn move_all_fixed<const K: usize>(&mut self, ids: &[u32], x: &[f64], rate: f64) {
         let dim = self.dim;

@@ -151,7 +151,11 @@ impl HistoryError {
                 .collect()
         };
         let naive = rows.len() > MAX_CACHED_SAMPLES;
-        let mut spans_of = None;
+        // The raw nearest is proved from the learning search when the
+        // network learns in min-max units on the validation columns.
+        let spans = scale
+            .filter(|_| !naive && cols == eta && metric.is_none())
+            .and_then(|s| Spans::new(s, cols));
         let (raw_queries, learn_cache, raw_cache) = if naive {
             (Vec::new(), NearestCache::new(Vec::new(), eta.len()), None)
         } else {
@@ -160,8 +164,6 @@ impl HistoryError {
             // network's search is too.
             let shared = scale.is_none() && cols == eta && metric.is_none();
             let raw_cache = (!shared).then(|| NearestCache::new(raw_queries.clone(), cols.len()));
-            let spans = scale.filter(|_| cols == eta && metric.is_none());
-            spans_of = spans.and_then(|s| Spans::new(s, cols));
             let learn_queries = if shared {
                 raw_queries.clone()
             } else {
@@ -179,7 +181,7 @@ impl HistoryError {
             rows,
             naive,
             raw: raw_cache,
-            spans: spans_of,
+            spans,
             proved: Vec::new(),
             proved_records: 0,
             learn: learn_cache,
