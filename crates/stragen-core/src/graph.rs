@@ -16,6 +16,11 @@ use std::collections::VecDeque;
 /// Marks a node that was not created at a data sample (interpolated nodes).
 pub const NO_ORIGIN: u32 = u32::MAX;
 
+/// The map size from which [`Network::prefetch_neighbours`] asks for
+/// anything: below it the network stays in the core's caches (a 4096-node
+/// map of 2 columns holds about 0.5 MiB).
+const PREFETCH_FROM_NODES: usize = 4096;
+
 /// An undirected edge between nodes `a` and `b` (stored once) with its age.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Edge {
@@ -327,6 +332,25 @@ impl Network {
             .move_toward(&mut self.weights[i * dim..(i + 1) * dim], x, rate);
         self.moves[i] = self.moves[i].saturating_add(1);
         self.sync_index(i);
+    }
+
+    /// Asks the CPU for what a winner's step reads of its neighbours (their
+    /// weights, move counts and index entries, and the edges' ages), all at
+    /// once: on a map too large for the caches these are a few dozen
+    /// random cache lines, which the step would otherwise wait for one
+    /// neighbour at a time. Smaller maps skip it.
+    #[inline]
+    pub fn prefetch_neighbours(&self, i: usize) {
+        if self.n_nodes() < PREFETCH_FROM_NODES {
+            return;
+        }
+        for &(n, e) in &self.adj[i] {
+            let n = n as usize;
+            crate::prefetch::prefetch(&self.weights[n * self.dim]);
+            crate::prefetch::prefetch(&self.moves[n]);
+            crate::prefetch::prefetch(&self.edges[e as usize]);
+            self.index.prefetch_point(n);
+        }
     }
 
     /// [`Network::move_toward`] for each node of `ids` in turn (a winner's

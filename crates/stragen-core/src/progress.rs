@@ -7,12 +7,22 @@ use crate::{Result, StragenError};
 pub const CHUNK: usize = 1000;
 
 /// Iterations between two checks that a learner's values are still finite
-/// ([`check_finite_every`]).
+/// ([`check_finite_every`]), for a map of up to [`FINITE_CHECK_NODES`]
+/// nodes; a larger map is checked that many times less often.
 pub const FINITE_CHECK: usize = CHUNK;
 
+/// The map size per [`FINITE_CHECK`] iterations between two checks: a
+/// check reads every node (O(N)), so its cost a signal stays below a few
+/// values whatever the map's size (checked every 1000 signals, it was a
+/// tenth of a 5e4-node GNG's step). The last iteration is always checked,
+/// so no map is handed back holding a non-finite value; a divergence may
+/// only be reported some iterations later than it began.
+pub const FINITE_CHECK_NODES: usize = 1000;
+
 /// `Err(Diverged)` when `net` holds a non-finite value; run by the learners
-/// every [`FINITE_CHECK`] iterations and after the last (`done` counts from
-/// the start of training).
+/// every [`FINITE_CHECK`] iterations times `1 + N / FINITE_CHECK_NODES`
+/// for a map of N nodes, and after the last (`done` counts from the start
+/// of training).
 pub fn check_finite_every(
     net: &crate::graph::Network,
     done: usize,
@@ -20,7 +30,8 @@ pub fn check_finite_every(
     model: &str,
     hint: &str,
 ) -> Result<()> {
-    if !(last || done.is_multiple_of(FINITE_CHECK)) {
+    let every = FINITE_CHECK * (1 + net.n_nodes() / FINITE_CHECK_NODES);
+    if !(last || done.is_multiple_of(every)) {
         return Ok(());
     }
     match net.non_finite() {
@@ -65,6 +76,28 @@ pub fn run_chunked(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_larger_map_is_checked_less_often_and_always_at_the_end() {
+        for (nodes, every) in [(2usize, FINITE_CHECK), (2500, 3 * FINITE_CHECK)] {
+            let mut net = crate::graph::Network::new(1, vec![0]);
+            for i in 0..nodes {
+                net.add_node(&[i as f64], None);
+            }
+            net.add_node(&[f64::NAN], None);
+            let caught = |done, last| check_finite_every(&net, done, last, "GNG", "").is_err();
+            let checked: Vec<usize> = (1..=4 * every).filter(|&d| caught(d, false)).collect();
+            assert_eq!(
+                checked,
+                [every, 2 * every, 3 * every, 4 * every],
+                "{nodes} nodes"
+            );
+            assert!(
+                caught(every + 1, true),
+                "the last iteration is always checked"
+            );
+        }
+    }
 
     #[test]
     fn reports_between_chunks_and_stops_when_asked() {

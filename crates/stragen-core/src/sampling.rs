@@ -58,6 +58,13 @@ impl RandomOrder {
     pub fn next(&mut self, rng: &mut Rng) -> usize {
         below(rng, self.n)
     }
+
+    /// The row [`RandomOrder::next`] gives next, leaving `rng` as it is:
+    /// what a run prefetches a step ahead.
+    #[inline]
+    pub fn peek(&self, rng: &Rng) -> usize {
+        below(&mut rng.clone(), self.n)
+    }
 }
 
 /// Motor Babbling (thesis 6.1.1, docs/thesis-readings.md, reading 6): samples are drawn without
@@ -549,6 +556,17 @@ impl<'a> BabblingInPlace<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_peek_is_the_next_row_and_moves_nothing() {
+        let mut order = RandomOrder::new(1_000_003);
+        let mut r = rng(7);
+        for _ in 0..100 {
+            let ahead = order.peek(&r);
+            assert_eq!(order.peek(&r), ahead);
+            assert_eq!(order.next(&mut r), ahead);
+        }
+    }
 
     #[test]
     fn babbling_presents_every_sample_once_per_pass() {

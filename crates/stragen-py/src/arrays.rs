@@ -12,11 +12,16 @@ pub fn rows(array: &PyReadonlyArray2<'_, f64>) -> (Vec<f64>, usize, usize) {
 }
 
 /// Copies a 2-D float64 view into a row-major buffer (no Python involved:
-/// callable with the GIL released).
+/// callable with the GIL released), on huge pages when large
+/// (`stragen_core::pages`): learners read its rows at random.
 pub fn copy_rows(view: ArrayView2<'_, f64>) -> Vec<f64> {
     match view.as_slice() {
-        Some(s) => s.to_vec(),
-        None => view.iter().copied().collect(),
+        Some(s) => stragen_core::pages::copied(s),
+        None => {
+            let mut out = stragen_core::pages::filled(view.len(), 0.0);
+            out.iter_mut().zip(view.iter()).for_each(|(o, &v)| *o = v);
+            out
+        }
     }
 }
 

@@ -417,6 +417,14 @@ impl Grid {
         }
     }
 
+    /// Asks the CPU for what a move of point `id` reads: where it lies.
+    #[inline]
+    pub fn prefetch_point(&self, id: usize) {
+        if let Some(at) = self.slot.get(id) {
+            crate::prefetch::prefetch(at);
+        }
+    }
+
     /// Renames id `from` to `to` (`to` must be free): the swap-remove fix-up.
     pub fn rename(&mut self, from: usize, to: usize) {
         let (c, pos) = self.slot[from];
@@ -920,6 +928,18 @@ impl Index {
             s.set_fixed(id, p);
         } else if self.grid.is_some() || self.tree.is_some() {
             self.follow_move(id, p);
+        }
+    }
+
+    /// Asks the CPU for what a move of point `id` reads (its copy, and
+    /// where the grid holds it), ahead of the move.
+    #[inline]
+    pub fn prefetch_point(&self, id: usize) {
+        if let Some(x) = self.coords.get(id * self.dim) {
+            crate::prefetch::prefetch(x);
+        }
+        if let Some(g) = &self.grid {
+            g.prefetch_point(id);
         }
     }
 

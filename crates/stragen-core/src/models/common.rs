@@ -456,6 +456,16 @@ impl Setup {
         }
     }
 
+    /// Asks the CPU for row `row` of the learning data ahead of its use.
+    #[inline]
+    pub fn prefetch_row(&self, row: usize) {
+        let at = row * self.dim;
+        let values = self.normalised.as_deref().unwrap_or(&self.raw);
+        if let Some(x) = values.get(at) {
+            crate::prefetch::prefetch(x);
+        }
+    }
+
     /// Two random distinct data rows (thesis 4.1 and 5.1 step 1).
     pub fn two_rows(&self, r: &mut Rng) -> [usize; 2] {
         let n = self.n_rows();
@@ -682,6 +692,9 @@ impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
         } = self;
         run_chunked(t, 0, t, progress, |i| {
             let row = order.next(rng);
+            // The next row is a random one of perhaps millions: its load
+            // starts now, behind this step.
+            setup.prefetch_row(order.peek(rng));
             let done = start + i + 1;
             trainer.step(setup.row(row), done);
             check_finite_every(trainer.net(), done, done == end, T::NAME, T::UNSTABLE)?;

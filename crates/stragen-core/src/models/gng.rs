@@ -558,6 +558,7 @@ impl Trainer {
             return;
         };
         let (s1, s2) = (nt.first, nt.second);
+        net.prefetch_neighbours(s1);
         net.wins[s1] += 1;
         // Step 4: connect, or refresh the edge's age.
         if let Some((e, _)) = net.connect(s1, s2) {
