@@ -7,6 +7,7 @@
 //! it costs O(degree). The nearest-two [`Index`] over the neighbourhood
 //! columns (eta) is kept in step with every insert, move and delete.
 
+use crate::adjacency::Adjacency;
 use crate::geometry::{ColumnSpace, Metric};
 use crate::index::{Index, NearestTwo};
 use nalgebra::DMatrixView;
@@ -68,8 +69,8 @@ pub struct Network {
     serial: Vec<u64>,
     next_serial: u64,
     edges: Vec<Edge>,
-    /// Per node: (neighbour, edge id).
-    adj: Vec<Vec<(u32, u32)>>,
+    /// Per node: (neighbour, edge id), in a cache line of its own while short.
+    adj: Adjacency,
     index: Index,
     eta_buf: Vec<f64>,
     /// How nodes move on each column (the shorter arc on a periodic one).
@@ -93,7 +94,7 @@ impl Network {
             serial: Vec::new(),
             next_serial: 0,
             edges: Vec::new(),
-            adj: Vec::new(),
+            adj: Adjacency::default(),
             index: Index::new(k),
             eta_buf: vec![0.0; k],
             space: ColumnSpace::linear(dim),
@@ -307,7 +308,7 @@ impl Network {
         self.moves.push(0);
         self.serial.push(self.next_serial);
         self.next_serial += 1;
-        self.adj.push(Vec::new());
+        self.adj.push_node();
         self.eta_of(w);
         let eta = std::mem::take(&mut self.eta_buf);
         self.index.push(&eta);
@@ -344,7 +345,7 @@ impl Network {
         if self.n_nodes() < PREFETCH_FROM_NODES {
             return;
         }
-        for &(n, e) in &self.adj[i] {
+        for &(n, e) in self.adj.list(i) {
             let n = n as usize;
             crate::prefetch::prefetch(&self.weights[n * self.dim]);
             crate::prefetch::prefetch(&self.moves[n]);
@@ -458,28 +459,29 @@ impl Network {
     /// Neighbours of node `i` with the id of the joining edge.
     #[inline]
     pub fn adjacency(&self, i: usize) -> &[(u32, u32)] {
-        &self.adj[i]
+        self.adj.list(i)
     }
 
     /// Neighbours of node `i`.
     pub fn neighbors(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
-        self.adj[i].iter().map(|&(n, _)| n as usize)
+        self.adj.list(i).iter().map(|&(n, _)| n as usize)
     }
 
     /// Number of neighbours of node `i`.
     #[inline]
     pub fn degree(&self, i: usize) -> usize {
-        self.adj[i].len()
+        self.adj.list(i).len()
     }
 
     /// The edge joining `a` and `b`, if any. O(degree).
     pub fn find_edge(&self, a: usize, b: usize) -> Option<usize> {
-        let (x, y) = if self.adj[a].len() <= self.adj[b].len() {
+        let (x, y) = if self.degree(a) <= self.degree(b) {
             (a, b)
         } else {
             (b, a)
         };
-        self.adj[x]
+        self.adj
+            .list(x)
             .iter()
             .find(|&&(n, _)| n as usize == y)
             .map(|&(_, e)| e as usize)
@@ -501,20 +503,24 @@ impl Network {
             b: hi as u32,
             age: 0,
         });
-        self.adj[a].push((b as u32, e as u32));
-        self.adj[b].push((a as u32, e as u32));
+        self.adj.push(a, (b as u32, e as u32));
+        self.adj.push(b, (a as u32, e as u32));
         Some((e, true))
     }
 
     fn unlink(&mut self, node: usize, e: usize) {
-        let list = &mut self.adj[node];
-        if let Some(pos) = list.iter().position(|&(_, x)| x as usize == e) {
-            list.remove(pos);
+        if let Some(pos) = self
+            .adj
+            .list(node)
+            .iter()
+            .position(|&(_, x)| x as usize == e)
+        {
+            self.adj.remove(node, pos);
         }
     }
 
     fn relabel_edge(&mut self, node: usize, from: usize, to: usize) {
-        for entry in self.adj[node].iter_mut() {
+        for entry in self.adj.list_mut(node) {
             if entry.1 as usize == from {
                 entry.1 = to as u32;
             }
@@ -549,7 +555,7 @@ impl Network {
 
     /// Removes node `i` and its edges; the last node takes id `i`.
     pub fn remove_node(&mut self, i: usize) {
-        while let Some(&(_, e)) = self.adj[i].last() {
+        while let Some(&(_, e)) = self.adj.list(i).last() {
             self.remove_edge(e as usize);
         }
         let last = self.n_nodes() - 1;
@@ -564,8 +570,8 @@ impl Network {
             self.origin[i] = self.origin[last];
             self.moves[i] = self.moves[last];
             self.serial[i] = self.serial[last];
-            self.adj.swap(i, last);
-            let moved = std::mem::take(&mut self.adj[i]);
+            // The last node's list moves to id i below (`swap_remove`).
+            let moved = self.adj.list(last).to_vec();
             for &(nb, e) in &moved {
                 let edge = &mut self.edges[e as usize];
                 if edge.a as usize == last {
@@ -576,13 +582,12 @@ impl Network {
                 if edge.a > edge.b {
                     std::mem::swap(&mut edge.a, &mut edge.b);
                 }
-                for entry in self.adj[nb as usize].iter_mut() {
+                for entry in self.adj.list_mut(nb as usize) {
                     if entry.1 == e {
                         entry.0 = i as u32;
                     }
                 }
             }
-            self.adj[i] = moved;
         }
         self.weights.truncate(last * dim);
         self.wins.pop();
@@ -592,7 +597,7 @@ impl Network {
         self.origin.pop();
         self.moves.pop();
         self.serial.pop();
-        self.adj.pop();
+        self.adj.swap_remove(i);
         self.index.swap_remove(i);
     }
 
@@ -685,7 +690,7 @@ impl Network {
                     return true;
                 };
                 let me = side as u8 + 1;
-                for &(v, edge) in &self.adj[u] {
+                for &(v, edge) in self.adj.list(u) {
                     if edge as usize == e {
                         continue;
                     }
@@ -726,13 +731,13 @@ impl Network {
             if !seen.insert((a.min(b), a.max(b))) {
                 return Err(format!("edge {a}-{b} stored twice"));
             }
-            if !self.adj[a].contains(&(b as u32, id as u32))
-                || !self.adj[b].contains(&(a as u32, id as u32))
+            if !self.adj.list(a).contains(&(b as u32, id as u32))
+                || !self.adj.list(b).contains(&(a as u32, id as u32))
             {
                 return Err(format!("edge {id} missing from an adjacency list"));
             }
         }
-        let total: usize = self.adj.iter().map(Vec::len).sum();
+        let total: usize = (0..n).map(|i| self.degree(i)).sum();
         if total != 2 * self.edges.len() {
             return Err("adjacency lists hold stale entries".into());
         }

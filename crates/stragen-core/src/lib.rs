@@ -62,6 +62,7 @@
 
 #![warn(missing_docs)]
 
+pub mod adjacency;
 pub(crate) mod candidate_scan;
 pub mod error;
 pub mod filter;
