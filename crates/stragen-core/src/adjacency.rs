@@ -21,6 +21,7 @@ const IN_PLACE: u32 = u32::MAX;
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 struct Block {
+    /// The list's length, wherever its entries are.
     len: u32,
     /// [`IN_PLACE`], or the side list holding every entry.
     side: u32,
@@ -70,6 +71,12 @@ impl Adjacency {
         }
     }
 
+    /// The length of node `i`'s list.
+    #[inline]
+    pub fn degree(&self, i: usize) -> usize {
+        self.blocks[i].len as usize
+    }
+
     /// Node `i`'s entries, to rewrite in place.
     #[inline]
     pub fn list_mut(&mut self, i: usize) -> &mut [(u32, u32)] {
@@ -94,6 +101,7 @@ impl Adjacency {
         let b = &mut self.blocks[i];
         if b.side != IN_PLACE {
             self.side[b.side as usize].push(entry);
+            b.len += 1;
             return;
         }
         let n = b.len as usize;
@@ -113,7 +121,7 @@ impl Adjacency {
         list.extend_from_slice(&b.items);
         list.push(entry);
         b.side = s;
-        b.len = 0;
+        b.len += 1;
     }
 
     /// Removes entry `pos` of node `i`'s list, keeping the others' order.
@@ -127,9 +135,9 @@ impl Adjacency {
         }
         let list = &mut self.side[b.side as usize];
         list.remove(pos);
+        b.len -= 1;
         if list.len() <= INLINE {
             b.items[..list.len()].copy_from_slice(list);
-            b.len = list.len() as u32;
             list.clear();
             self.free.push(b.side);
             b.side = IN_PLACE;
@@ -202,6 +210,7 @@ mod tests {
             assert_eq!(adj.len(), naive.len());
             for (i, want) in naive.iter().enumerate() {
                 assert_eq!(adj.list(i), &want[..], "node {i} at step {step}");
+                assert_eq!(adj.degree(i), want.len());
                 longest = longest.max(want.len());
             }
         }

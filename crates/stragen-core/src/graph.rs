@@ -470,7 +470,7 @@ impl Network {
     /// Number of neighbours of node `i`.
     #[inline]
     pub fn degree(&self, i: usize) -> usize {
-        self.adj.list(i).len()
+        self.adj.degree(i)
     }
 
     /// The edge joining `a` and `b`, if any. O(degree).

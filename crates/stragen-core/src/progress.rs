@@ -30,9 +30,15 @@ pub fn check_finite_every(
     model: &str,
     hint: &str,
 ) -> Result<()> {
-    let every = FINITE_CHECK * (1 + net.n_nodes() / FINITE_CHECK_NODES);
-    if !(last || done.is_multiple_of(every)) {
-        return Ok(());
+    if !last {
+        // The cheap test first: it runs every iteration.
+        if !done.is_multiple_of(FINITE_CHECK) {
+            return Ok(());
+        }
+        let every = FINITE_CHECK * (1 + net.n_nodes() / FINITE_CHECK_NODES);
+        if !done.is_multiple_of(every) {
+            return Ok(());
+        }
     }
     match net.non_finite() {
         None => Ok(()),

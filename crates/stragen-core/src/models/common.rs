@@ -690,11 +690,16 @@ impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
             history: schedule,
             ..
         } = self;
+        // Data in the caches (a 40 000-row two-link set is 2 MB) is not
+        // worth the generator's extra draw a signal.
+        let prefetch = setup.n_rows() * setup.dim * 8 >= crate::pages::HUGE_BYTES;
         run_chunked(t, 0, t, progress, |i| {
             let row = order.next(rng);
             // The next row is a random one of perhaps millions: its load
             // starts now, behind this step.
-            setup.prefetch_row(order.peek(rng));
+            if prefetch {
+                setup.prefetch_row(order.peek(rng));
+            }
             let done = start + i + 1;
             trainer.step(setup.row(row), done);
             check_finite_every(trainer.net(), done, done == end, T::NAME, T::UNSTABLE)?;
