@@ -6,8 +6,9 @@
 //! two dependent loads a read (the list's header, then its entries) and a
 //! heap block of its own. Here node `i`'s entries sit in block `i`, a
 //! 64-byte line of its own, up to [`INLINE`] of them: one load. A longer
-//! list (a GNG node on a 2-D map has about five neighbours, rarely more
-//! than seven) moves whole to a side list, and back when it shrinks to
+//! list (a GNG node on a 2-D map has about five neighbours: 5.2 on the
+//! 1e4-node map of `benches/bench_gng_scale.py`, 1.3 % of its nodes more than
+//! seven) moves whole to a side list, and back when it shrinks to
 //! [`INLINE`]. Entries keep their order through every change: a list reads
 //! the same as a `Vec` per node given the same pushes and removals.
 
@@ -85,14 +86,6 @@ impl Adjacency {
             &mut b.items[..b.len as usize]
         } else {
             &mut self.side[b.side as usize]
-        }
-    }
-
-    /// Asks the CPU for node `i`'s block ahead of a read.
-    #[inline]
-    pub fn prefetch(&self, i: usize) {
-        if let Some(b) = self.blocks.get(i) {
-            crate::prefetch::prefetch(b);
         }
     }
 

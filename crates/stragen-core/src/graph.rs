@@ -18,8 +18,8 @@ use std::collections::VecDeque;
 pub const NO_ORIGIN: u32 = u32::MAX;
 
 /// The map size from which [`Network::prefetch_neighbours`] asks for
-/// anything: below it the network stays in the core's caches (a 4096-node
-/// map of 2 columns holds about 0.5 MiB).
+/// anything: below it the network stays in a core's caches (a 2-D GNG map
+/// takes about 300 bytes a node, so 4096 nodes fill a core's 1 MiB L2).
 const PREFETCH_FROM_NODES: usize = 4096;
 
 /// An undirected edge between nodes `a` and `b` (stored once) with its age.
