@@ -359,6 +359,20 @@ impl Network {
     /// space's topology, the eta columns, the index's kind) taken once for
     /// all of them on a linear space over 1 to 4 eta columns.
     pub fn move_all_toward(&mut self, ids: &[u32], x: &[f64], rate: f64) {
+        self.move_each(ids.iter().copied(), x, rate);
+    }
+
+    /// [`Network::move_all_toward`] for node `i`'s neighbours, in its
+    /// list's order, read in place rather than copied out first.
+    pub fn move_neighbours_toward(&mut self, i: usize, x: &[f64], rate: f64) {
+        // Set aside while the nodes move: a move never changes the topology.
+        let adj = std::mem::take(&mut self.adj);
+        self.move_each(adj.list(i).iter().map(|&(n, _)| n), x, rate);
+        self.adj = adj;
+    }
+
+    #[inline(always)]
+    fn move_each(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
         if self.space.is_linear() && self.index.scans_only() {
             match self.eta.len() {
                 1 => return self.move_all_fixed::<1>(ids, x, rate),
@@ -368,7 +382,7 @@ impl Network {
                 _ => {}
             }
         }
-        for &i in ids {
+        for i in ids {
             self.move_toward(i as usize, x, rate);
         }
     }
@@ -377,10 +391,15 @@ impl Network {
     /// sliced once: calling [`Network::sync_fixed`] a node instead cost
     /// 3 M of a 40k GNG fit's 72 M instructions.
     #[inline(always)]
-    fn move_all_fixed<const K: usize>(&mut self, ids: &[u32], x: &[f64], rate: f64) {
+    fn move_all_fixed<const K: usize>(
+        &mut self,
+        ids: impl Iterator<Item = u32>,
+        x: &[f64],
+        rate: f64,
+    ) {
         let dim = self.dim;
         let eta: [usize; K] = std::array::from_fn(|j| self.eta[j]);
-        for &i in ids {
+        for i in ids {
             let i = i as usize;
             let w = &mut self.weights[i * dim..(i + 1) * dim];
             crate::geometry::move_linear(w, x, rate);
@@ -454,6 +473,20 @@ impl Network {
     /// Mutable access to the age of edge `e`.
     pub fn age_mut(&mut self, e: usize) -> &mut u32 {
         &mut self.edges[e].age
+    }
+
+    /// Ages every edge of node `i` by one (saturating) and appends to `out`
+    /// the neighbour across each edge now older than `max_age`, in the
+    /// list's order: GNG's and GWR's step 7, read in place.
+    pub fn age_edges_of(&mut self, i: usize, max_age: usize, out: &mut Vec<usize>) {
+        let Network { adj, edges, .. } = self;
+        for &(n, e) in adj.list(i) {
+            let age = &mut edges[e as usize].age;
+            *age = age.saturating_add(1);
+            if *age as usize > max_age {
+                out.push(n as usize);
+            }
+        }
     }
 
     /// Neighbours of node `i` with the id of the joining edge.
@@ -824,6 +857,13 @@ mod tests {
             for _ in 0..40 {
                 one.add_node(&point(&mut r), None);
             }
+            for _ in 0..80 {
+                let (a, b) = (
+                    crate::sampling::below(&mut r, 40),
+                    crate::sampling::below(&mut r, 40),
+                );
+                one.connect(a, b);
+            }
             let mut all = one.clone();
             for _ in 0..30 {
                 let ids: Vec<u32> = (0..5)
@@ -834,6 +874,13 @@ mod tests {
                     one.move_toward(i as usize, &x, 0.3);
                 }
                 all.move_all_toward(&ids, &x, 0.3);
+                // A node's neighbours, read in place from its list.
+                let c = crate::sampling::below(&mut r, 40);
+                let x = point(&mut r);
+                for n in one.neighbors(c).collect::<Vec<_>>() {
+                    one.move_toward(n, &x, 0.3);
+                }
+                all.move_neighbours_toward(c, &x, 0.3);
             }
             let bits = |n: &Network| {
                 n.all_weights()

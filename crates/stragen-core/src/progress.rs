@@ -23,6 +23,7 @@ pub const FINITE_CHECK_NODES: usize = 1000;
 /// every [`FINITE_CHECK`] iterations times `1 + N / FINITE_CHECK_NODES`
 /// for a map of N nodes, and after the last (`done` counts from the start
 /// of training).
+#[inline]
 pub fn check_finite_every(
     net: &crate::graph::Network,
     done: usize,
@@ -30,11 +31,24 @@ pub fn check_finite_every(
     model: &str,
     hint: &str,
 ) -> Result<()> {
+    // The cheap test inline: it runs every iteration.
+    if !last && !done.is_multiple_of(FINITE_CHECK) {
+        return Ok(());
+    }
+    check_finite_at(net, done, last, model, hint)
+}
+
+/// [`check_finite_every`] past its every-iteration test.
+#[cold]
+#[inline(never)]
+fn check_finite_at(
+    net: &crate::graph::Network,
+    done: usize,
+    last: bool,
+    model: &str,
+    hint: &str,
+) -> Result<()> {
     if !last {
-        // The cheap test first: it runs every iteration.
-        if !done.is_multiple_of(FINITE_CHECK) {
-            return Ok(());
-        }
         let every = FINITE_CHECK * (1 + net.n_nodes() / FINITE_CHECK_NODES);
         if !done.is_multiple_of(every) {
             return Ok(());

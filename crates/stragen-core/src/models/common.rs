@@ -498,7 +498,6 @@ impl Setup {
 /// Scratch space of the edge-ageing step, reused every signal.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct AgeScratch {
-    adj: Vec<(u32, u32)>,
     cut: Vec<usize>,
 }
 
@@ -515,16 +514,8 @@ impl AgeScratch {
     /// then the nodes this left without an edge. Only `s1`'s edges age, so
     /// only they can exceed `max_age`.
     pub fn age_and_prune(&mut self, net: &mut Network, s1: usize, max_age: usize) {
-        self.adj.clear();
-        self.adj.extend_from_slice(net.adjacency(s1));
         self.cut.clear();
-        for &(n, e) in &self.adj {
-            let age = net.age_mut(e as usize);
-            *age = age.saturating_add(1);
-            if *age as usize > max_age {
-                self.cut.push(n as usize);
-            }
-        }
+        net.age_edges_of(s1, max_age, &mut self.cut);
         if self.cut.is_empty() {
             return;
         }

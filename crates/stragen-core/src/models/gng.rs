@@ -430,7 +430,6 @@ fn start_run(params: &GngParams, data: &Data, mode: DecayMode, brute: bool) -> R
         // its iterations are split between calls.
         decay: Decay::new(mode, params.beta, params.lam.min(MAX_POW_TABLE)),
         eta_q: vec![0.0; setup.features.len()],
-        nb: Vec::new(),
         w_r: vec![0.0; setup.dim],
         ages: AgeScratch::default(),
         history: History::default(),
@@ -501,7 +500,6 @@ struct Trainer {
     net: Network,
     history: History,
     eta_q: Vec<f64>,
-    nb: Vec<u32>,
     w_r: Vec<f64>,
     ages: AgeScratch,
     utility: Utility,
@@ -577,10 +575,8 @@ impl Trainer {
             self.utility.set(s, u, &self.decay);
         }
         // Step 6: the whole weight vector moves.
-        self.nb.clear();
-        self.nb.extend(net.adjacency(s1).iter().map(|&(n, _)| n));
         net.move_toward(s1, xi, p.eps_b);
-        net.move_all_toward(&self.nb, xi, p.eps_n);
+        net.move_neighbours_toward(s1, xi, p.eps_n);
         // Steps 7-8.
         self.ages.age_and_prune(net, s1, p.max_age);
         if let Some(tree) = &mut self.largest {
@@ -919,7 +915,6 @@ pub(crate) mod tests {
             params: params.clone(),
             decay: Decay::new(DecayMode::Lazy, params.beta, params.lam),
             eta_q: vec![0.0; net.eta().len()],
-            nb: Vec::new(),
             w_r: vec![0.0; net.dim()],
             ages: AgeScratch::default(),
             history: History::default(),
