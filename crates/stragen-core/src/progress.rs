@@ -31,28 +31,13 @@ pub fn check_finite_every(
     model: &str,
     hint: &str,
 ) -> Result<()> {
-    // The cheap test inline: it runs every iteration.
+    // The cheap test first, inlined: it runs every iteration.
     if !last && !done.is_multiple_of(FINITE_CHECK) {
         return Ok(());
     }
-    check_finite_at(net, done, last, model, hint)
-}
-
-/// [`check_finite_every`] past its every-iteration test.
-#[cold]
-#[inline(never)]
-fn check_finite_at(
-    net: &crate::graph::Network,
-    done: usize,
-    last: bool,
-    model: &str,
-    hint: &str,
-) -> Result<()> {
-    if !last {
-        let every = FINITE_CHECK * (1 + net.n_nodes() / FINITE_CHECK_NODES);
-        if !done.is_multiple_of(every) {
-            return Ok(());
-        }
+    let every = FINITE_CHECK * (1 + net.n_nodes() / FINITE_CHECK_NODES);
+    if !last && !done.is_multiple_of(every) {
+        return Ok(());
     }
     match net.non_finite() {
         None => Ok(()),
