@@ -603,9 +603,10 @@ impl Network {
             self.origin[i] = self.origin[last];
             self.moves[i] = self.moves[last];
             self.serial[i] = self.serial[last];
-            // The last node's list moves to id i below (`swap_remove`).
-            let moved = self.adj.list(last).to_vec();
-            for &(nb, e) in &moved {
+            // The last node's list moves to id i below (`swap_remove`); its
+            // entries are read one at a time, as the loop rewrites others.
+            for k in 0..self.adj.degree(last) {
+                let (nb, e) = self.adj.list(last)[k];
                 let edge = &mut self.edges[e as usize];
                 if edge.a as usize == last {
                     edge.a = i as u32;

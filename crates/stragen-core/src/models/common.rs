@@ -354,7 +354,12 @@ impl Setup {
     /// ([`NORMALISED_COPY_MAX_BYTES`]): STRAGEN's Motor Babbling then reads
     /// its candidates' coordinates from the rows ([`Setup::learn_row_cols`]).
     pub fn reads_in_place(&self) -> bool {
-        !keeps_normalised_copy(std::mem::size_of_val(&self.raw[..]))
+        !keeps_normalised_copy(self.raw_bytes())
+    }
+
+    /// The size of the learning data in raw units, in bytes.
+    fn raw_bytes(&self) -> usize {
+        std::mem::size_of_val(&self.raw[..])
     }
 
     /// Columns `cols` of rows `rows` in learning units, row-major.
@@ -683,7 +688,7 @@ impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
         } = self;
         // Data in the caches (a 40 000-row two-link set is 2 MB) is not
         // worth the generator's extra draw a signal.
-        let prefetch = setup.n_rows() * setup.dim * 8 >= crate::pages::HUGE_BYTES;
+        let prefetch = setup.raw_bytes() >= crate::pages::HUGE_BYTES;
         run_chunked(t, 0, t, progress, |i| {
             let row = order.next(rng);
             // The next row is a random one of perhaps millions: its load
