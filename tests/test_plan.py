@@ -190,6 +190,9 @@ def test_a_path_batch_holds_the_serial_paths_end_to_end(method):
             a, b = getattr(p, name), getattr(q, name)
             assert np.array_equal(a, b) if isinstance(b, np.ndarray) else a == b, name
         assert p.nodes.dtype == np.int64 and isinstance(p.length, float)
+        # A single plan's arrays are written in place: the map's nodes, bit for bit.
+        assert np.array_equal(q.states, net.nodes[q.nodes]) and q.states.flags.c_contiguous
+        assert q.nodes.dtype == np.int64 and q.states.dtype == np.float64
     assert np.array_equal(batch.nodes, np.concatenate([q.nodes for q in serial]))
     assert np.array_equal(batch.states, np.vstack([q.states for q in serial]))
     assert np.array_equal(np.diff(batch.offsets), [len(q) for q in serial] + [0])

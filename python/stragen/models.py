@@ -20,6 +20,9 @@ from stragen.exceptions import FileFormatError, InvalidParameterError
 from stragen.files import write_atomic
 from stragen.plan import Path as PlannedPath
 
+# `plan`'s default via-points: none (the empty tuple, told apart by identity).
+_NO_VIA: tuple[()] = ()
+
 __all__ = ["GNG", "GWR", "SOM", "NeuralGas", "Stragen", "load", "as_training_data"]
 
 GroupsLike = Mapping[str, Sequence[int]]
@@ -245,7 +248,7 @@ class _Network:
         self,
         start: Any,
         goal: Any,
-        via: Sequence[Any] = (),
+        via: Sequence[Any] = _NO_VIA,
         *,
         method: str | None = None,
         criterion: str | None = None,
@@ -283,8 +286,9 @@ class _Network:
             When start and goal (or two consecutive stops) lie in different
             components of the map.
         """
-        # A list or tuple goes to the core as it is (each copy cost 50 ns).
-        stops = (via if type(via) in (list, tuple) else list(via)) or None
+        # No via-points given (the usual call) costs one identity test; a list
+        # or tuple goes to the core as it is (each copy cost 50 ns).
+        stops = None if via is _NO_VIA else (via if type(via) in (list, tuple) else list(via)) or None
         return self._model.plan(self._path_parts or self._parts_of_paths(), start, goal, stops, method, criterion)
 
     def _parts_of_paths(self) -> tuple[type, dict[str, list[int]], list[float | None]]:

@@ -85,6 +85,21 @@ impl MinMax {
             .map(|(&x, (&lo, &span))| raw_value(x, lo, span))
     }
 
+    /// [`MinMax::inverse_row`] written into `out` (as long as `row`).
+    #[inline]
+    pub fn inverse_row_into(&self, row: &[f64], out: &mut [f64]) {
+        let n = row
+            .len()
+            .min(out.len())
+            .min(self.lo.len())
+            .min(self.span.len());
+        let (row, out) = (&row[..n], &mut out[..n]);
+        let (lo, span) = (&self.lo[..n], &self.span[..n]);
+        for (((o, &x), &lo), &span) in out.iter_mut().zip(row).zip(lo).zip(span) {
+            *o = raw_value(x, lo, span);
+        }
+    }
+
     /// Maps normalised row-major `data` back to raw units.
     pub fn inverse(&self, data: &[f64]) -> Vec<f64> {
         let dim = self.dim();
@@ -111,5 +126,16 @@ mod tests {
         let m = MinMax::fit(&data, 3);
         assert_eq!(m.forward(&data), vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
         assert_eq!(m.inverse(&m.forward(&data)), data.to_vec());
+    }
+
+    #[test]
+    fn a_row_written_in_place_is_the_row_mapped_back() {
+        let data = [0.0, 5.0, 1.0, 10.0, 5.0, 1.0, 3.3, -2.0, 7.5];
+        let m = MinMax::fit(&data, 3);
+        for row in m.forward(&data).chunks_exact(3) {
+            let mut out = [f64::NAN; 3];
+            m.inverse_row_into(row, &mut out);
+            assert_eq!(out.to_vec(), m.inverse_row(row).collect::<Vec<_>>());
+        }
     }
 }

@@ -2,9 +2,7 @@
 
 use crate::arrays::numpy_kind;
 use crate::errors::to_py;
-use numpy::ndarray::ArrayView2;
-use numpy::{IntoPyArray, PyArray1, PyArray2};
-use pyo3::exceptions::PyValueError;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -129,16 +127,22 @@ pub fn path_object<'py>(
     let out = new_object.bind(py).call1((&parts.class,))?;
     let fields = out.getattr(intern!(py, "__dict__"))?;
     let fields = fields.downcast::<PyDict>()?;
-    let nodes: Vec<i64> = path.nodes.iter().map(|&n| n as i64).collect();
-    // Arrays copied into numpy's own memory: one object each, where a moved
-    // Rust buffer needs a second one to own it.
-    fields.set_item(intern!(py, "nodes"), PyArray1::from_slice(py, &nodes))?;
+    // Arrays made in numpy's memory and written once: no Rust buffer to
+    // copy from (the states of a short path were a tenth of its cost).
+    let k = path.nodes.len();
+    // SAFETY: every element is written below before the array is seen.
+    let nodes = unsafe { PyArray1::<i64>::new(py, [k], false) };
+    // SAFETY: the array was just made, contiguous, and nothing else holds it.
+    for (out, &n) in unsafe { nodes.as_slice_mut() }?.iter_mut().zip(&path.nodes) {
+        *out = n as i64;
+    }
+    fields.set_item(intern!(py, "nodes"), nodes)?;
     let dim = state_dim(model);
-    let mut states = Vec::with_capacity(path.nodes.len() * dim);
-    push_states(model, &path.nodes, &mut states);
-    let view = ArrayView2::from_shape((path.nodes.len(), dim), &states)
-        .map_err(|e| PyValueError::new_err(format!("path states: {e}")))?;
-    fields.set_item(intern!(py, "states"), PyArray2::from_array(py, &view))?;
+    // SAFETY: as above; `write_states` writes all k * dim values (a map
+    // with no network has no column).
+    let states = unsafe { PyArray2::<f64>::new(py, [k, dim], false) };
+    write_states(model, &path.nodes, unsafe { states.as_slice_mut() }?);
+    fields.set_item(intern!(py, "states"), states)?;
     fields.set_item(intern!(py, "length"), path.length)?;
     fields.set_item(intern!(py, "method"), method_name(py, method))?;
     fields.set_item(intern!(py, "criterion"), criterion)?;
@@ -165,6 +169,16 @@ fn push_states(model: &dyn Model, nodes: &[usize], out: &mut Vec<f64>) {
     if let (Some(net), Some(scale)) = (model.network(), model.scale()) {
         for &n in nodes {
             out.extend(scale.inverse_row(net.weights(n)));
+        }
+    }
+}
+
+/// [`push_states`] into `out`, `nodes.len()` rows of the map's columns.
+fn write_states(model: &dyn Model, nodes: &[usize], out: &mut [f64]) {
+    if let (Some(net), Some(scale)) = (model.network(), model.scale()) {
+        let dim = net.dim();
+        for (row, &n) in out.chunks_exact_mut(dim.max(1)).zip(nodes) {
+            scale.inverse_row_into(net.weights(n), row);
         }
     }
 }

@@ -468,7 +468,7 @@ fn leg_length(graph: &CsrGraph, leg: &[usize], from: usize, to: usize) -> Result
     for w in leg.windows(2) {
         length += graph
             .edge_cost(w[0], w[1])
-            .ok_or(StragenError::Unreachable { from, to })?;
+            .ok_or_else(|| StragenError::Unreachable { from, to })?;
     }
     Ok(length)
 }
