@@ -405,7 +405,7 @@ impl Network {
             crate::geometry::move_linear(w, x, rate);
             let p: [f64; K] = std::array::from_fn(|j| w[eta[j]]);
             self.moves[i] = self.moves[i].saturating_add(1);
-            self.index.set_fixed(i, &p);
+            self.index.set_fixed(i, p);
         }
     }
 
@@ -434,7 +434,7 @@ impl Network {
     fn sync_fixed<const K: usize>(&mut self, i: usize) {
         let w = &self.weights[i * self.dim..(i + 1) * self.dim];
         let p: [f64; K] = std::array::from_fn(|j| w[self.eta[j]]);
-        self.index.set_fixed(i, &p);
+        self.index.set_fixed(i, p);
     }
 
     /// Nearest and second-nearest node of a point given on the eta columns.

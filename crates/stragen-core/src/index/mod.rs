@@ -921,13 +921,21 @@ impl Index {
     /// [`Index::set`] for a point of `K` (the index's) columns, with the
     /// copies of fixed size.
     #[inline(always)]
-    pub fn set_fixed<const K: usize>(&mut self, id: usize, p: &[f64; K]) {
+    pub fn set_fixed<const K: usize>(&mut self, id: usize, p: [f64; K]) {
         debug_assert_eq!(K, self.dim);
-        self.coords[id * K..(id + 1) * K].copy_from_slice(p);
+        // By value and value by value: a copy of `p` from memory would wait
+        // for the stores that just wrote it there (a failed store-to-load
+        // forward, a quarter of GNG's step on this machine).
+        let to: &mut [f64; K] = (&mut self.coords[id * K..(id + 1) * K])
+            .try_into()
+            .expect("K coordinates");
+        for (to, v) in to.iter_mut().zip(p) {
+            *to = v;
+        }
         if let Some(s) = &mut self.scan {
             s.set_fixed(id, p);
         } else if self.grid.is_some() || self.tree.is_some() {
-            self.follow_move(id, p);
+            self.follow_move(id, &p);
         }
     }
 

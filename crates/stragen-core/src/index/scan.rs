@@ -102,9 +102,9 @@ impl BlockScan {
 
     /// [`BlockScan::set`] for a point of `K` (the scan's) columns.
     #[inline(always)]
-    pub fn set_fixed<const K: usize>(&mut self, id: usize, p: &[f64; K]) {
+    pub fn set_fixed<const K: usize>(&mut self, id: usize, p: [f64; K]) {
         let first = (id / LANES * K) * LANES + id % LANES;
-        for (a, &v) in p.iter().enumerate() {
+        for (a, v) in p.into_iter().enumerate() {
             self.blocks[first + a * LANES] = v;
         }
     }
