@@ -127,20 +127,17 @@ pub fn path_object<'py>(
     let out = new_object.bind(py).call1((&parts.class,))?;
     let fields = out.getattr(intern!(py, "__dict__"))?;
     let fields = fields.downcast::<PyDict>()?;
-    // Arrays made in numpy's memory and written once: no Rust buffer to
+    // Arrays made in numpy's memory and written there: no Rust buffer to
     // copy from (the states of a short path were a tenth of its cost).
     let k = path.nodes.len();
-    // SAFETY: every element is written below before the array is seen.
-    let nodes = unsafe { PyArray1::<i64>::new(py, [k], false) };
+    let nodes = PyArray1::<i64>::zeros(py, [k], false);
     // SAFETY: the array was just made, contiguous, and nothing else holds it.
     for (out, &n) in unsafe { nodes.as_slice_mut() }?.iter_mut().zip(&path.nodes) {
         *out = n as i64;
     }
     fields.set_item(intern!(py, "nodes"), nodes)?;
-    let dim = state_dim(model);
-    // SAFETY: as above; `write_states` writes all k * dim values (a map
-    // with no network has no column).
-    let states = unsafe { PyArray2::<f64>::new(py, [k, dim], false) };
+    let states = PyArray2::<f64>::zeros(py, [k, state_dim(model)], false);
+    // SAFETY: as above.
     write_states(model, &path.nodes, unsafe { states.as_slice_mut() }?);
     fields.set_item(intern!(py, "states"), states)?;
     fields.set_item(intern!(py, "length"), path.length)?;

@@ -466,9 +466,12 @@ fn leg_length(graph: &CsrGraph, leg: &[usize], from: usize, to: usize) -> Result
     }
     let mut length = 0.0;
     for w in leg.windows(2) {
-        length += graph
-            .edge_cost(w[0], w[1])
-            .ok_or_else(|| StragenError::Unreachable { from, to })?;
+        // The error made only when an edge is missing: `ok_or` built and
+        // dropped one an edge (a call to its drop glue each time).
+        match graph.edge_cost(w[0], w[1]) {
+            Some(cost) => length += cost,
+            None => return Err(StragenError::Unreachable { from, to }),
+        }
     }
     Ok(length)
 }
