@@ -180,13 +180,19 @@ impl NearestCache {
         }
         let rest = self.displacements(coords, serials);
         self.pending.clear();
-        for s in 0..self.slots.len() {
-            match self.keep(s, coords, serials, rest) {
-                Some((slot, sq)) => {
-                    self.slots[s] = slot;
-                    self.answer[s] = (slot.node, sq);
+        if self.added.len() > ADDED {
+            // No slot can be kept (`keep` refuses them all): each query is
+            // searched, without first measuring its old node.
+            self.pending.extend(0..self.slots.len() as u32);
+        } else {
+            for s in 0..self.slots.len() {
+                match self.keep(s, coords, serials, rest) {
+                    Some((slot, sq)) => {
+                        self.slots[s] = slot;
+                        self.answer[s] = (slot.node, sq);
+                    }
+                    None => self.pending.push(s as u32),
                 }
-                None => self.pending.push(s as u32),
             }
         }
         self.stats.searched = self.pending.len();
@@ -275,8 +281,9 @@ impl NearestCache {
         let q = &self.queries[s * k..(s + 1) * k];
         let sq = self.dist_sq(&coords[a * k..(a + 1) * k], q);
         let thresh = sq.sqrt() * (1.0 + MARGIN) + TINY;
-        // Not `lb > thresh`: false for NaN as it should be.
-        if !above(slot.lb, thresh) || self.added.len() > ADDED {
+        // Not `lb > thresh`: false for NaN as it should be. (More than
+        // ADDED new points never get here: `update` searches them all.)
+        if !above(slot.lb, thresh) {
             return None;
         }
         // Every unchecked node moved at most `rest`, every checked one at
