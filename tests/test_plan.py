@@ -92,6 +92,25 @@ def test_via_points_in_order(two_link_net):
     assert p.length == pytest.approx(want, rel=1e-12)
 
 
+def test_via_points_of_every_sequence_kind(two_link_net):
+    """A call without via-points is told apart by identity with the default:
+    every empty sequence, and every kind of sequence of stops, plans as the
+    list of the same stops does."""
+    _, net = two_link_net
+    direct = net.plan(5, 250, method="dijkstra").nodes
+    for empty in ([], (), np.array([], dtype=np.int64), iter([]), (v for v in [])):
+        assert np.array_equal(net.plan(5, 250, via=empty, method="dijkstra").nodes, direct)
+    stops = [40, 300]
+    want = net.plan(5, 250, via=stops, method="dijkstra").nodes
+    assert not np.array_equal(want, direct)
+    for kind in (tuple(stops), np.array(stops), iter(stops), (v for v in stops), np.array([40])):
+        got = net.plan(5, 250, via=kind, method="dijkstra").nodes
+        if isinstance(kind, np.ndarray) and kind.size == 1:
+            assert np.array_equal(got, net.plan(5, 250, via=[40], method="dijkstra").nodes)
+        else:
+            assert np.array_equal(got, want)
+
+
 def test_pattern_completion_picks_nearest_node(two_link_net):
     ds, net = two_link_net
     target = np.array([1.0, 2.5])
