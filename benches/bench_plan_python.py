@@ -28,13 +28,21 @@ def best(f, k=7):
     return min(ts)
 
 
-def main():
+def thesis_map_and_pairs(count=2000):
+    """The thesis's two-link map and ``count`` random node pairs on it (also
+    ``benches/plan_calls.py``'s)."""
     ds = datasets.two_link(seed=0)
     net = stragen.Stragen(seed=0, history_every=0).fit(ds, 40_000)
     rng = np.random.default_rng(0)
-    n, count = net.n_nodes, 2000
-    starts = [int(x) for x in rng.integers(0, n, count)]
-    goals = [int(x) for x in rng.integers(0, n, count)]
+    starts = [int(x) for x in rng.integers(0, net.n_nodes, count)]
+    goals = [int(x) for x in rng.integers(0, net.n_nodes, count)]
+    return net, starts, goals
+
+
+def main():
+    count = 2000
+    net, starts, goals = thesis_map_and_pairs(count)
+    n = net.n_nodes
     print(f"map: {n} nodes; {count} random node pairs; per query, best of 7\n")
     print("| method | loop of `net.plan` | `plan_many` | speed-up | core batch alone |")
     print("|---|---:|---:|---:|---:|")

@@ -14,20 +14,13 @@ test: nothing is asserted.
 
 import sys
 
-import numpy as np
-
-import stragen
-from stragen import datasets
+from bench_plan_python import thesis_map_and_pairs
 
 
 def main():
     count = int(next((a for a in sys.argv[1:] if a.isdigit()), "2000"))
-    ds = datasets.two_link(seed=0)
-    net = stragen.Stragen(seed=0, history_every=0).fit(ds, 40_000)
-    rng = np.random.default_rng(0)
-    n = net.n_nodes
-    starts = [int(x) for x in rng.integers(0, n, 2000)][:count]
-    goals = [int(x) for x in rng.integers(0, n, 2000)][:count]
+    net, starts, goals = thesis_map_and_pairs()
+    starts, goals = starts[:count], goals[:count]
     # One of each first, so that both runs build the same planner state.
     net.plan(0, 1, method="dijkstra")
     net._model.plan_batch([0], [1], "dijkstra", None)

@@ -88,15 +88,8 @@ impl MinMax {
     /// [`MinMax::inverse_row`] written into `out` (as long as `row`).
     #[inline]
     pub fn inverse_row_into(&self, row: &[f64], out: &mut [f64]) {
-        let n = row
-            .len()
-            .min(out.len())
-            .min(self.lo.len())
-            .min(self.span.len());
-        let (row, out) = (&row[..n], &mut out[..n]);
-        let (lo, span) = (&self.lo[..n], &self.span[..n]);
-        for (((o, &x), &lo), &span) in out.iter_mut().zip(row).zip(lo).zip(span) {
-            *o = raw_value(x, lo, span);
+        for (o, x) in out.iter_mut().zip(self.inverse_row(row)) {
+            *o = x;
         }
     }
 

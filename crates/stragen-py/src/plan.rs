@@ -163,14 +163,13 @@ fn state_dim(model: &dyn Model) -> usize {
 /// Appends the states of `nodes` in raw units, node by node (as
 /// `Model::nodes_raw` computes them, without converting the whole map).
 fn push_states(model: &dyn Model, nodes: &[usize], out: &mut Vec<f64>) {
-    if let (Some(net), Some(scale)) = (model.network(), model.scale()) {
-        for &n in nodes {
-            out.extend(scale.inverse_row(net.weights(n)));
-        }
-    }
+    let start = out.len();
+    out.resize(start + nodes.len() * state_dim(model), 0.0);
+    write_states(model, nodes, &mut out[start..]);
 }
 
-/// [`push_states`] into `out`, `nodes.len()` rows of the map's columns.
+/// The states of `nodes` written into `out`, `nodes.len()` rows of the
+/// map's columns.
 fn write_states(model: &dyn Model, nodes: &[usize], out: &mut [f64]) {
     if let (Some(net), Some(scale)) = (model.network(), model.scale()) {
         let dim = net.dim();
