@@ -328,6 +328,11 @@ impl Network {
     /// periodic column of the network's space ([`Network::with_space`]).
     #[inline]
     pub fn move_toward(&mut self, i: usize, x: &[f64], rate: f64) {
+        self.move_each(std::iter::once(i as u32), x, rate);
+    }
+
+    /// [`Network::move_toward`] on any space and any number of eta columns.
+    fn move_one(&mut self, i: usize, x: &[f64], rate: f64) {
         let dim = self.dim;
         self.space
             .move_toward(&mut self.weights[i * dim..(i + 1) * dim], x, rate);
@@ -373,7 +378,7 @@ impl Network {
 
     #[inline(always)]
     fn move_each(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
-        if self.space.is_linear() && self.index.scans_only() {
+        if self.space.is_linear() {
             match self.eta.len() {
                 1 => return self.move_all_fixed::<1>(ids, x, rate),
                 2 => return self.move_all_fixed::<2>(ids, x, rate),
@@ -383,7 +388,7 @@ impl Network {
             }
         }
         for i in ids {
-            self.move_toward(i as usize, x, rate);
+            self.move_one(i as usize, x, rate);
         }
     }
 

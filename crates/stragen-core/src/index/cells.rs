@@ -201,6 +201,21 @@ impl Cells {
         }
     }
 
+    /// [`Cells::set`] for a point of the cells' `K` columns.
+    #[inline(always)]
+    pub(super) fn set_fixed<const K: usize>(&mut self, c: usize, pos: usize, p: &[f64; K]) {
+        debug_assert_eq!(K, self.dim);
+        if pos < SLOTS {
+            let base = self.bucket(c) * K * SLOTS + pos;
+            let to = &mut self.coords[base..base + (K - 1) * SLOTS + 1];
+            for (a, &v) in p.iter().enumerate() {
+                to[a * SLOTS] = v;
+            }
+        } else {
+            self.set(c, pos, p);
+        }
+    }
+
     /// The id at position `pos` of cell `c`.
     fn id_at(&self, c: usize, pos: usize) -> u32 {
         if pos < SLOTS {

@@ -362,14 +362,9 @@ impl Grid {
         self.cell
     }
 
+    #[inline(always)]
     fn cell_coord(&self, p: &[f64], axis: usize) -> usize {
-        // Truncation is floor for the positive values that reach the cast.
-        let c = (p[axis] - self.lo[axis]) / self.cell;
-        if c <= 0.0 {
-            0
-        } else {
-            (c as usize).min(self.shape[axis] - 1)
-        }
+        cell_index(p[axis], self.lo[axis], self.cell, self.shape[axis])
     }
 
     #[inline]
@@ -380,6 +375,23 @@ impl Grid {
         let mut flat = 0;
         for a in 0..self.dim {
             flat = flat * self.shape[a] + self.cell_coord(p, a);
+        }
+        flat
+    }
+
+    /// [`Grid::cell_of`] for a point of the grid's `K` columns.
+    #[inline(always)]
+    fn cell_of_fixed<const K: usize>(&self, p: &[f64; K]) -> usize {
+        if self.metric.is_some() {
+            return self.wrapped_cell_of(p);
+        }
+        let (Some(lo), Some(shape)) = (self.lo.first_chunk::<K>(), self.shape.first_chunk::<K>())
+        else {
+            return self.cell_of(p);
+        };
+        let mut flat = 0;
+        for a in 0..K {
+            flat = flat * shape[a] + cell_index(p[a], lo[a], self.cell, shape[a]);
         }
         flat
     }
@@ -414,6 +426,18 @@ impl Grid {
             self.insert(id, p);
         } else {
             self.cells.set(c as usize, pos as usize, p);
+        }
+    }
+
+    /// [`Grid::update`] for a point of the grid's `K` columns.
+    #[inline(always)]
+    pub fn update_fixed<const K: usize>(&mut self, id: usize, p: &[f64; K]) {
+        let (c, pos) = self.slot[id];
+        if self.cell_of_fixed(p) as u32 != c {
+            self.remove(id);
+            self.insert(id, p);
+        } else {
+            self.cells.set_fixed(c as usize, pos as usize, p);
         }
     }
 
@@ -677,6 +701,30 @@ impl Grid {
     }
 }
 
+/// The cell, along an axis of `extent` cells from `lo`, of coordinate `v`:
+/// the floor of `(v - lo) / cell`, clamped into `0..extent` (NaN to 0).
+#[inline(always)]
+fn cell_index(v: f64, lo: f64, cell: f64, extent: usize) -> usize {
+    let c = (v - lo) / cell;
+    let last = extent - 1;
+    // Through i64: a grid has far fewer than 2^53 cells a side, and the
+    // conversion is then one instruction each way.
+    let last_f = last as i64 as f64;
+    if c <= 0.0 {
+        0
+    } else if c < last_f {
+        // SAFETY: 0 < c < last, so c is a number whose truncation fits an
+        // i64 (the saturating cast spent a few instructions on what it
+        // cannot be).
+        unsafe { c.to_int_unchecked::<i64>() as usize }
+    } else if c >= last_f {
+        last
+    } else {
+        // NaN.
+        0
+    }
+}
+
 /// `dst.copy_from_slice(src)` with fixed-size copies for 1 to 4 values,
 /// which the compiler inlines: a move's copy of a few eta coordinates was a
 /// call of `memmove` (a tenth of a GNG fit on the two-link effector).
@@ -911,13 +959,6 @@ impl Index {
         }
     }
 
-    /// Whether the index searches by the block scan alone (a move is then
-    /// two copies of the point, no grid or tree to update).
-    #[inline]
-    pub fn scans_only(&self) -> bool {
-        self.scan.is_some() && self.grid.is_none() && self.tree.is_none()
-    }
-
     /// [`Index::set`] for a point of `K` (the index's) columns, with the
     /// copies of fixed size.
     #[inline(always)]
@@ -935,7 +976,18 @@ impl Index {
         if let Some(s) = &mut self.scan {
             s.set_fixed(id, p);
         } else if self.grid.is_some() || self.tree.is_some() {
-            self.follow_move(id, &p);
+            self.follow_move_fixed(id, p);
+        }
+    }
+
+    /// [`Index::follow_move`] for a point of `K` columns: the grid's cell
+    /// found and the copy written without loops of run-time length (on a
+    /// map past the scan they were half of a move's instructions).
+    #[inline(never)]
+    fn follow_move_fixed<const K: usize>(&mut self, id: usize, p: [f64; K]) {
+        match &mut self.grid {
+            Some(g) if self.tree.is_none() => g.update_fixed(id, &p),
+            _ => self.follow_move(id, &p),
         }
     }
 
