@@ -1267,6 +1267,43 @@ pub(crate) mod tests {
         );
     }
 
+    /// `cell_index` is the floor of `(v - lo) / cell` clamped into the
+    /// axis, as the saturating casts it replaced computed it: at cell
+    /// boundaries, just inside and outside the box, and for infinite and
+    /// NaN coordinates.
+    #[test]
+    fn a_cell_index_is_the_clamped_floor() {
+        fn clamped_floor(v: f64, lo: f64, cell: f64, extent: usize) -> usize {
+            let c = (v - lo) / cell;
+            if c <= 0.0 {
+                0
+            } else {
+                (c as usize).min(extent - 1)
+            }
+        }
+        let (lo, cell) = (-1.5, 0.25);
+        for extent in [1, 2, 7, 1 << 20] {
+            let mut values = vec![
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::MAX,
+                -f64::MAX,
+            ];
+            for k in -3..(extent.min(40) as i64 + 3) {
+                let edge = lo + k as f64 * cell;
+                values.extend([edge, edge.next_down(), edge.next_up(), edge + 0.5 * cell]);
+            }
+            for v in values {
+                assert_eq!(
+                    cell_index(v, lo, cell, extent),
+                    clamped_floor(v, lo, cell, extent),
+                    "v {v}, extent {extent}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn fewer_than_two_points_gives_none() {
         let mut idx = Index::new(2);
