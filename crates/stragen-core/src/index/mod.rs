@@ -530,13 +530,15 @@ impl Grid {
     #[inline(always)]
     fn covered_gap<const K: usize>(&self, q: &[f64; K], center: &[usize; K], r: usize) -> f64 {
         let mut gap = f64::INFINITY;
+        // Cell numbers through i64, as in `cell_index`: the same values, one
+        // conversion each.
         for a in 0..K {
             if center[a] > r {
-                let lower = self.lo[a] + (center[a] - r) as f64 * self.cell;
+                let lower = self.lo[a] + (center[a] - r) as i64 as f64 * self.cell;
                 gap = gap.min(q[a] - lower);
             }
             if center[a] + r < self.shape[a] - 1 {
-                let upper = self.lo[a] + (center[a] + r + 1) as f64 * self.cell;
+                let upper = self.lo[a] + (center[a] + r + 1) as i64 as f64 * self.cell;
                 gap = gap.min(upper - q[a]);
             }
         }
