@@ -160,7 +160,7 @@ unsafe fn nearest_avx2<const K: usize>(
     }
     let mut best_sq = sq[win];
     let mut best_at = if best_sq.is_finite() {
-        at[ord[win] as usize] as usize
+        at[ord[win] as u32 as usize] as usize
     } else {
         0
     };

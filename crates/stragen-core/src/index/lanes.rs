@@ -114,12 +114,14 @@ impl Lanes {
     /// [`Lanes::names_all`]), with their ids from `cells`.
     #[inline(always)]
     pub(super) fn offer_smallest(&self, cut: f64, cells: &Cells, best: &mut BestTwo) {
+        // A bucket number is below 2^32 (ids are u32): the cast through u32
+        // is a few instructions fewer than a saturating one to usize.
         for j in 0..SLOTS {
             if self.m1[j] <= cut {
-                best.offer(self.m1[j], cells.slot_id(self.at1[j] as usize, j));
+                best.offer(self.m1[j], cells.slot_id(self.at1[j] as u32 as usize, j));
             }
             if self.m2[j] <= cut {
-                best.offer(self.m2[j], cells.slot_id(self.at2[j] as usize, j));
+                best.offer(self.m2[j], cells.slot_id(self.at2[j] as u32 as usize, j));
             }
         }
     }

@@ -238,7 +238,8 @@ impl BlockScan {
             while near != 0 {
                 let j = near.trailing_zeros() as usize;
                 near &= near - 1;
-                best.offer(m1[j], at[j] as usize * LANES + j);
+                // Block numbers are below 2^32: through u32, a cheaper cast.
+                best.offer(m1[j], at[j] as u32 as usize * LANES + j);
             }
         }
     }
