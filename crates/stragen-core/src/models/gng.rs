@@ -213,7 +213,9 @@ impl Decay {
         }
         let f = match self.pow.get(gap as usize) {
             Some(&f) => f,
-            None => self.beta.powf(gap as f64),
+            // Through i64 (a count of signals, far below 2^63): one
+            // conversion, not an unsigned one's six instructions.
+            None => self.beta.powf(gap as i64 as f64),
         };
         net.error[i] * f
     }
@@ -230,7 +232,7 @@ impl Decay {
     /// Node `i`'s key in the [`ErrorTree`]: the errors' order at any cycle.
     #[inline]
     fn key(&self, net: &Network, i: usize) -> f64 {
-        net.error[i].ln() - net.stamp[i] as f64 * self.ln_beta
+        net.error[i].ln() - net.stamp[i] as i64 as f64 * self.ln_beta
     }
 
     /// Brings every node's error up to date.
