@@ -103,12 +103,10 @@ def test_via_points_of_every_sequence_kind(two_link_net):
     stops = [40, 300]
     want = net.plan(5, 250, via=stops, method="dijkstra").nodes
     assert not np.array_equal(want, direct)
-    for kind in (tuple(stops), np.array(stops), iter(stops), (v for v in stops), np.array([40])):
-        got = net.plan(5, 250, via=kind, method="dijkstra").nodes
-        if isinstance(kind, np.ndarray) and kind.size == 1:
-            assert np.array_equal(got, net.plan(5, 250, via=[40], method="dijkstra").nodes)
-        else:
-            assert np.array_equal(got, want)
+    for kind in (tuple(stops), np.array(stops), iter(stops), (v for v in stops)):
+        assert np.array_equal(net.plan(5, 250, via=kind, method="dijkstra").nodes, want)
+    one_stop = net.plan(5, 250, via=[40], method="dijkstra").nodes
+    assert np.array_equal(net.plan(5, 250, via=np.array([40]), method="dijkstra").nodes, one_stop)
 
 
 def test_pattern_completion_picks_nearest_node(two_link_net):

@@ -160,6 +160,7 @@ unsafe fn nearest_avx2<const K: usize>(
     }
     let mut best_sq = sq[win];
     let mut best_at = if best_sq.is_finite() {
+        // A candidate number, below MAX_Q: through u32, a cheaper cast.
         at[ord[win] as u32 as usize] as usize
     } else {
         0
