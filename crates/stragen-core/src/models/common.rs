@@ -156,6 +156,63 @@ fn keeps_normalised_copy(bytes: usize) -> bool {
     bytes <= NORMALISED_COPY_MAX_BYTES
 }
 
+/// Columns `cols` of row `row` of `raw` (`dim` columns) in learning units:
+/// from `normalised` when there is such a copy, else scaled by `scale` (or
+/// as they are without one).
+fn row_cols(
+    raw: &[f64],
+    normalised: Option<&Vec<f64>>,
+    dim: usize,
+    scale: Option<&MinMax>,
+    row: usize,
+    cols: &[usize],
+    out: &mut [f64],
+) {
+    let span = row * dim..(row + 1) * dim;
+    match (normalised, scale) {
+        (Some(n), _) => {
+            let x = &n[span];
+            out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]);
+        }
+        (None, None) => {
+            let x = &raw[span];
+            out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]);
+        }
+        (None, Some(scale)) => {
+            let x = &raw[span];
+            out.iter_mut()
+                .zip(cols)
+                .for_each(|(o, &c)| *o = scale.forward_value(c, x[c]));
+        }
+    }
+}
+
+/// A run's learning rows, shared with it ([`Setup::learn_rows`]).
+#[derive(Debug, Clone)]
+pub(crate) struct LearnRows {
+    raw: Arc<Vec<f64>>,
+    normalised: Option<Arc<Vec<f64>>>,
+    dim: usize,
+    /// `None` unless the learning units are normalised.
+    scale: Option<MinMax>,
+}
+
+impl LearnRows {
+    /// [`Setup::learn_row_cols`].
+    pub fn cols(&self, row: usize, cols: &[usize], out: &mut [f64]) {
+        let normalised = self.normalised.as_deref();
+        row_cols(
+            &self.raw,
+            normalised,
+            self.dim,
+            self.scale.as_ref(),
+            row,
+            cols,
+            out,
+        );
+    }
+}
+
 /// Where a GNG or GWR learns: data in learning units, columns, the scale back
 /// to raw units and the history's validation rows.
 #[derive(Debug, Clone)]
@@ -336,17 +393,27 @@ impl Setup {
 
     /// Columns `cols` of row `row` in learning units, written into `out`.
     pub fn learn_row_cols(&self, row: usize, cols: &[usize], out: &mut [f64]) {
-        let x = &self.raw[row * self.dim..(row + 1) * self.dim];
-        match (&self.normalised, self.normalize) {
-            (Some(n), _) => {
-                let x = &n[row * self.dim..(row + 1) * self.dim];
-                out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]);
-            }
-            (None, false) => out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]),
-            (None, true) => out
-                .iter_mut()
-                .zip(cols)
-                .for_each(|(o, &c)| *o = self.scale.forward_value(c, x[c])),
+        let scale = self.normalize.then_some(&self.scale);
+        row_cols(
+            &self.raw,
+            self.normalised.as_deref(),
+            self.dim,
+            scale,
+            row,
+            cols,
+            out,
+        );
+    }
+
+    /// The learning rows as a value of their own, which another thread
+    /// reads while this setup trains (`draw_ahead.rs`): the data is shared,
+    /// not copied.
+    pub fn learn_rows(&self) -> LearnRows {
+        LearnRows {
+            raw: Arc::clone(&self.raw),
+            normalised: self.normalised.clone(),
+            dim: self.dim,
+            scale: self.normalize.then(|| self.scale.clone()),
         }
     }
 

@@ -9,6 +9,7 @@ use super::common::{
     add_iterations, cannot_continue, check_common, resume, Resumable, Setup, HISTORY_STREAM,
 };
 use super::{Data, Model, Progress, State};
+use crate::draw_ahead::with_draws;
 use crate::graph::Network;
 use crate::history_schedule::HistorySchedule;
 use crate::layout::Layout;
@@ -419,24 +420,32 @@ impl Run {
         } = self;
         let p = &trainer.params;
         let schedule = HistorySchedule::new(p.history_every, &p.history_spacing)?;
-        run_chunked(t, 0, grand_total, progress, |i| {
-            let row = mb.next_reading(rng, |row, q| setup.learn_row_cols(row, &setup.features, q));
-            let t = start + i;
-            trainer.step(setup.row(row), row, t);
-            let done = t + 1;
-            check_finite_every(
-                &trainer.net,
-                done,
-                done == end,
-                "STRAGEN",
-                "check eps_b, alpha_f and sigma_f",
-            )?;
-            if schedule.records_at(done, end) {
-                if let Some((err, won)) = setup.history_error(&trainer.net) {
-                    trainer.history.record(done, &trainer.net, err, won);
+        // The rows are drawn ahead on a second core when there is one
+        // (`draw_ahead.rs`): the same rows in the same order.
+        let (rows, features) = (setup.learn_rows(), setup.features.clone());
+        let eta_of = move |row: usize, q: &mut [f64]| rows.cols(row, &features, q);
+        with_draws(mb, rng, t, eta_of, |draws| {
+            run_chunked(t, 0, grand_total, progress, |i| {
+                // None: the drawing thread failed, and its panic is raised
+                // once it is joined.
+                let row = draws.next().ok_or(StragenError::Interrupted)?;
+                let t = start + i;
+                trainer.step(setup.row(row), row, t);
+                let done = t + 1;
+                check_finite_every(
+                    &trainer.net,
+                    done,
+                    done == end,
+                    "STRAGEN",
+                    "check eps_b, alpha_f and sigma_f",
+                )?;
+                if schedule.records_at(done, end) {
+                    if let Some((err, won)) = setup.history_error(&trainer.net) {
+                        trainer.history.record(done, &trainer.net, err, won);
+                    }
                 }
-            }
-            Ok(())
+                Ok(())
+            })
         })?;
         self.done = end;
         Ok(())
@@ -692,6 +701,44 @@ mod tests {
             assert!((0..net.n_nodes()).all(|i| net.degree(i) > 0));
             assert_eq!(m.history().iteration.len(), 8);
         }
+    }
+
+    /// Drawn ahead on a second thread or one by one, a run trains the same
+    /// map, bit for bit (nodes, edges and history), on-line and off-line,
+    /// with the babbling columns held or read from the rows in place (the
+    /// same map either way); and a continued run (`partial_fit`) goes on
+    /// the same, so the sampler and the generator ended where the draws one
+    /// by one leave them (docs/design.md, "Motor Babbling drawn ahead").
+    #[test]
+    fn drawing_ahead_trains_the_same_map() {
+        use crate::models::common::NORMALISE_ON_THE_FLY;
+        let data = ring_data(1500);
+        let mut online_maps = Vec::new();
+        for (online, in_place) in [(true, false), (false, false), (true, true)] {
+            let runs = [true, false].map(|ahead| {
+                crate::draw_ahead::force(Some(ahead));
+                NORMALISE_ON_THE_FLY.set(in_place);
+                let mut m = Stragen::new(StragenParams {
+                    online,
+                    history_every: 1000,
+                    ..Default::default()
+                })
+                .unwrap();
+                let mut seen = Vec::new();
+                m.fit(&data, 6000, &mut |_, _| true).unwrap();
+                seen.push((m.nodes_raw(), m.network().unwrap().edges().to_vec()));
+                m.partial_fit(&data, 5000, &mut |_, _| true).unwrap();
+                seen.push((m.nodes_raw(), m.network().unwrap().edges().to_vec()));
+                NORMALISE_ON_THE_FLY.set(false);
+                (seen, m.history().clone())
+            });
+            crate::draw_ahead::force(None);
+            assert!(runs[0] == runs[1], "online {online}, in place {in_place}");
+            if online {
+                online_maps.push(runs[0].0.clone());
+            }
+        }
+        assert!(online_maps[0] == online_maps[1], "held and in place");
     }
 
     #[test]
