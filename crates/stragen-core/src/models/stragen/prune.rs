@@ -1,9 +1,10 @@
 //! STRAGEN's off-line pruning phase (thesis 6.2.2, docs/thesis-readings.md, reading 9).
 
+use crate::draw_ahead::with_draws;
 use crate::graph::{BridgeScratch, Network};
 use crate::progress::{run_chunked, Progress};
 use crate::sampling::{MotorBabbling, Rng};
-use crate::Result;
+use crate::{Result, StragenError};
 use serde::{Deserialize, Serialize};
 
 /// What the pruning phase removed.
@@ -27,12 +28,13 @@ pub struct PruneReport {
 /// its component; then isolated nodes go. Progress is reported as
 /// `offset + draws` of `grand_total`. Each drawn row's eta columns are
 /// written by `eta_of(row, out)`: a run reads them from its own rows,
-/// without a copy of every row's.
+/// without a copy of every row's. The draws are taken ahead on a second
+/// core when there is one (`draw_ahead.rs`): the same rows.
 #[allow(clippy::too_many_arguments)]
 pub fn prune_offline(
     net: &mut Network,
     mb: &mut MotorBabbling,
-    mut eta_of: impl FnMut(usize, &mut [f64]),
+    eta_of: impl Fn(usize, &mut [f64]) + Sync,
     rng: &mut Rng,
     iterations: usize,
     offset: usize,
@@ -42,16 +44,21 @@ pub fn prune_offline(
     let mut q = vec![0.0; net.eta().len()];
     let mut won = vec![false; net.n_nodes()];
     let mut used = vec![false; net.n_edges()];
-    run_chunked(iterations, offset, grand_total, progress, |_| {
-        let row = mb.next_reading(rng, &mut eta_of);
-        eta_of(row, &mut q);
-        if let Some(nt) = net.nearest_two(&q) {
-            won[nt.first] = true;
-            if let Some(e) = net.find_edge(nt.first, nt.second) {
-                used[e] = true;
+    let read = |row: usize, out: &mut [f64]| eta_of(row, out);
+    with_draws(mb, rng, iterations, read, |draws| {
+        run_chunked(iterations, offset, grand_total, progress, |_| {
+            // None: the drawing thread failed, and its panic is raised once
+            // it is joined.
+            let row = draws.next().ok_or(StragenError::Interrupted)?;
+            eta_of(row, &mut q);
+            if let Some(nt) = net.nearest_two(&q) {
+                won[nt.first] = true;
+                if let Some(e) = net.find_edge(nt.first, nt.second) {
+                    used[e] = true;
+                }
             }
-        }
-        Ok(())
+            Ok(())
+        })
     })?;
     let mut report = PruneReport {
         draws: iterations,
