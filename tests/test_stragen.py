@@ -90,7 +90,7 @@ def threads():
 before = threads()
 rng = np.random.default_rng(7)
 starts, goals = d[rng.integers(0, len(d), 300)], d[rng.integers(0, len(d), 300)]
-h = hashlib.sha256()
+h = hashlib.sha256(net.nodes.tobytes() + net.edges.tobytes())
 for method in ("diffusion", "dijkstra", "bfs"):
     for p in stragen.plan_many(net, starts, goals, method=method, criterion="effector"):
         h.update(p.nodes.tobytes() + np.float64(p.length).tobytes())
@@ -109,7 +109,9 @@ def test_same_result_at_any_thread_count():
     """plan_many and nearest_two split their work over rayon's threads: with
     1, 2 and 3 threads (RAYON_NUM_THREADS, one process each) every path,
     length, energy and neighbour pair is the same, bit for bit, and a batch
-    equals the serial plans."""
+    equals the serial plans. The fit's 5000 iterations draw their Motor
+    Babbling rows on a second thread with 2 and 3 threads, one by one with
+    1: the same map."""
     script = THREADED_SCRIPT.format(tests=os.path.dirname(__file__))
     digests = set()
     for threads in (1, 2, 3):

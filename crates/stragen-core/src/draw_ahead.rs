@@ -24,7 +24,7 @@ const RING: usize = 4096;
 const BLOCK: usize = 64;
 /// Runs shorter than this draw on the training thread: a thread's start
 /// (tens of microseconds) would cost more than the draws it takes over.
-pub(crate) const AHEAD_FROM: usize = 4096;
+const AHEAD_FROM: usize = 4096;
 
 #[cfg(test)]
 thread_local! {
