@@ -113,7 +113,7 @@ class NumpyStragen:
             if d[s1] > threshold2:
                 s3 = add(xi, xi_eta)
                 disconnect(s1, s2)
-                sides = sorted([(dist(s3, s1), s3, s1), (dist(s3, s2), s3, s2), (dist(s1, s2), s1, s2)])
+                sides = sorted((dist(a, b), a, b) for a, b in ((s3, s1), (s3, s2), (s1, s2)))
                 for _, a, b in sides[:2]:
                     connect(a, b)
             else:
