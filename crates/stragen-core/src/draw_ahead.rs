@@ -16,7 +16,9 @@
 
 use crate::error::Result;
 use crate::sampling::{MotorBabbling, Rng};
+use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicUsize, Ordering};
+use std::sync::{Mutex, MutexGuard};
 
 /// Rows the drawing thread may be ahead of the training.
 const RING: usize = 4096;
@@ -67,17 +69,42 @@ fn threads() -> usize {
 #[repr(align(128))]
 struct Padded(AtomicUsize);
 
-/// The rows between the two threads.
-pub(crate) struct Ring {
+/// What passes between the two threads: the rows, and the jobs the
+/// training hands to the drawing thread.
+pub(crate) struct Ring<J> {
     slots: Box<[AtomicU32]>,
     /// Rows written (a multiple of [`BLOCK`], or all of them).
     written: Padded,
     /// Rows read (the same).
     read: Padded,
-    /// Set by the training when it stops early: the drawing stops too.
+    /// Jobs handed over and not yet done, in the order given, and their
+    /// number.
+    jobs: Mutex<VecDeque<(usize, J)>>,
+    pending: AtomicUsize,
+    /// Set by the training when it ends or stops early: the drawing thread
+    /// does the jobs left and ends.
     stop: AtomicBool,
     /// Set by the drawing thread as it ends, its rows written or not.
     ended: AtomicBool,
+}
+
+impl<J> Ring<J> {
+    /// Does every job handed over so far, in order, with `side`.
+    fn do_jobs<S: FnMut(usize, &J)>(&self, side: &Mutex<S>) {
+        while self.pending.load(Ordering::Acquire) > 0 {
+            let job = lock(&self.jobs).pop_front();
+            if let Some((at, job)) = job {
+                (*lock(side))(at, &job);
+            }
+            self.pending.fetch_sub(1, Ordering::Release);
+        }
+    }
+}
+
+/// A lock that a panic on the other thread did not leave unusable (the
+/// panic itself is raised when that thread is joined).
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 /// Waits a little: spins at first, then gives the core away.
@@ -90,31 +117,42 @@ fn pause(spins: &mut u32) {
     }
 }
 
-/// The rows the training reads, one by one.
-pub(crate) enum Draws<'a, F> {
-    /// Drawn here, at each call.
+/// The rows the training reads, one by one, and where it hands its jobs.
+pub(crate) enum Draws<'a, F, J, S> {
+    /// Drawn here, at each call; jobs done at once.
     Here {
         mb: &'a mut MotorBabbling,
         rng: &'a mut Rng,
         eta_of: F,
+        side: S,
     },
-    /// Drawn on the second thread.
+    /// Drawn on the second thread, which does the jobs too.
     Ahead {
-        ring: &'a Ring,
+        ring: &'a Ring<J>,
+        side: &'a Mutex<S>,
         /// Rows taken so far, and rows known to be written.
         taken: usize,
         seen: usize,
     },
 }
 
-impl<F: FnMut(usize, &mut [f64])> Draws<'_, F> {
+impl<F, J, S> Draws<'_, F, J, S>
+where
+    F: FnMut(usize, &mut [f64]),
+    J: Clone,
+    S: FnMut(usize, &J),
+{
     /// The next row; `None` only when the drawing thread ended without
     /// writing it (it panicked, and the panic is raised when it is joined).
     #[inline]
     pub(crate) fn next(&mut self) -> Option<usize> {
         match self {
-            Draws::Here { mb, rng, eta_of } => Some(mb.next_reading(rng, eta_of)),
-            Draws::Ahead { ring, taken, seen } => {
+            Draws::Here {
+                mb, rng, eta_of, ..
+            } => Some(mb.next_reading(rng, eta_of)),
+            Draws::Ahead {
+                ring, taken, seen, ..
+            } => {
                 let mut spins = 0;
                 while *taken == *seen {
                     *seen = ring.written.0.load(Ordering::Acquire);
@@ -140,36 +178,76 @@ impl<F: FnMut(usize, &mut [f64])> Draws<'_, F> {
             }
         }
     }
+
+    /// Has `side(at, job)` done, after every job handed over before: here
+    /// at once; drawing ahead, on the drawing thread from a clone of `job`
+    /// when `hand_over`, else here once the jobs before it are done (a job
+    /// too large to clone for what it saves).
+    pub(crate) fn hand(&mut self, at: usize, job: &J, hand_over: bool) {
+        match self {
+            Draws::Here { side, .. } => side(at, job),
+            Draws::Ahead { ring, side, .. } => {
+                if hand_over {
+                    lock(&ring.jobs).push_back((at, job.clone()));
+                    ring.pending.fetch_add(1, Ordering::Release);
+                    return;
+                }
+                let mut spins = 0;
+                while ring.pending.load(Ordering::Acquire) > 0 {
+                    if ring.ended.load(Ordering::Acquire) {
+                        return;
+                    }
+                    pause(&mut spins);
+                }
+                (*lock(side))(at, job);
+            }
+        }
+    }
 }
 
 /// Runs `train` over the `t` rows `mb` draws next with `rng` (`eta_of` as
 /// [`MotorBabbling::next_reading`] reads coordinates in place): `train`
-/// takes them from its [`Draws`] in draw order, at most `t` of them.
+/// takes them from its [`Draws`] in draw order, at most `t` of them, and
+/// hands it jobs for `side`, done in the order handed. Drawing ahead, the
+/// drawing thread does the jobs between blocks of draws and, once the
+/// draws are done, until `train` returns; every job is done when this
+/// returns.
 ///
 /// When `train` returns early (an error: an interruption, a diverged
 /// network), the draws stop soon after and `mb` and `rng` are left a few
 /// thousand draws past the rows read; a run that fails is dropped (the
 /// model keeps its state from before the call), so nothing reads them.
-pub(crate) fn with_draws<F, R>(
+pub(crate) fn with_draws<F, J, S, R>(
     mb: &mut MotorBabbling,
     rng: &mut Rng,
     t: usize,
     mut eta_of: F,
-    train: impl FnOnce(&mut Draws<'_, F>) -> Result<R>,
+    side: S,
+    train: impl FnOnce(&mut Draws<'_, F, J, S>) -> Result<R>,
 ) -> Result<R>
 where
     F: FnMut(usize, &mut [f64]) + Send,
+    J: Clone + Send,
+    S: FnMut(usize, &J) + Send,
 {
     if !ahead(t) {
-        return train(&mut Draws::Here { mb, rng, eta_of });
+        return train(&mut Draws::Here {
+            mb,
+            rng,
+            eta_of,
+            side,
+        });
     }
     let ring = Ring {
         slots: (0..RING).map(|_| AtomicU32::new(0)).collect(),
         written: Padded(AtomicUsize::new(0)),
         read: Padded(AtomicUsize::new(0)),
+        jobs: Mutex::new(VecDeque::new()),
+        pending: AtomicUsize::new(0),
         stop: AtomicBool::new(false),
         ended: AtomicBool::new(false),
     };
+    let side = Mutex::new(side);
     std::thread::scope(|s| {
         let drawing = s.spawn(|| {
             /// Marks the drawing's end however it ends (a panic included),
@@ -184,30 +262,42 @@ where
             let mut read = 0;
             for i in 0..t {
                 let mut spins = 0;
-                while i - read >= RING {
-                    if ring.stop.load(Ordering::Relaxed) {
-                        return;
-                    }
+                while i - read >= RING && !ring.stop.load(Ordering::Relaxed) {
+                    ring.do_jobs(&side);
                     read = ring.read.0.load(Ordering::Acquire);
                     pause(&mut spins);
+                }
+                if ring.stop.load(Ordering::Relaxed) {
+                    // The training stopped early: no more rows.
+                    break;
                 }
                 // Pool rows are u32 (`MotorBabbling::add_rows`).
                 let row = mb.next_reading(rng, &mut eta_of) as u32;
                 ring.slots[i % RING].store(row, Ordering::Relaxed);
                 if (i + 1).is_multiple_of(BLOCK) || i + 1 == t {
                     ring.written.0.store(i + 1, Ordering::Release);
-                    if ring.stop.load(Ordering::Relaxed) {
-                        return;
-                    }
+                    ring.do_jobs(&side);
                 }
+            }
+            // The draws are done (or stopped); the jobs go on until the
+            // training ends.
+            let mut spins = 0;
+            loop {
+                let stopped = ring.stop.load(Ordering::Acquire);
+                ring.do_jobs(&side);
+                if stopped {
+                    return;
+                }
+                pause(&mut spins);
             }
         });
         let out = train(&mut Draws::Ahead {
             ring: &ring,
+            side: &side,
             taken: 0,
             seen: 0,
         });
-        ring.stop.store(true, Ordering::Relaxed);
+        ring.stop.store(true, Ordering::Release);
         if let Err(panic) = drawing.join() {
             std::panic::resume_unwind(panic);
         }
@@ -225,6 +315,9 @@ mod tests {
         let mut r = rng(seed);
         (0..n * k).map(|_| unit(&mut r)).collect()
     }
+
+    /// A side that is never handed a job.
+    fn no_jobs(_: usize, _: &()) {}
 
     /// The rows a sampler draws one by one, and the sampler and generator
     /// after them.
@@ -262,6 +355,7 @@ mod tests {
                         &mut r,
                         t,
                         |_, _| {},
+                        no_jobs,
                         |d| Ok((0..t).map(|_| d.next().unwrap()).collect::<Vec<_>>()),
                     )
                     .unwrap();
@@ -286,7 +380,7 @@ mod tests {
         let want: Vec<usize> = (0..t).map(|_| held.next(&mut r)).collect();
         force(Some(true));
         let (mut mb, mut r) = (MotorBabbling::in_place(n, k, q), rng(6));
-        let got = with_draws(&mut mb, &mut r, t, read, |d| {
+        let got = with_draws(&mut mb, &mut r, t, read, no_jobs, |d| {
             Ok((0..t).map(|_| d.next().unwrap()).collect::<Vec<_>>())
         })
         .unwrap();
@@ -307,6 +401,7 @@ mod tests {
             &mut r,
             usize::MAX,
             |_, _| {},
+            no_jobs,
             |d| {
                 for _ in 0..100 {
                     d.next().unwrap();
@@ -338,7 +433,7 @@ mod tests {
         force(Some(true));
         let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             let (mut mb, mut r) = (MotorBabbling::in_place(n, k, 100), rng(1));
-            with_draws(&mut mb, &mut r, 10_000, read, |d| {
+            with_draws(&mut mb, &mut r, 10_000, read, no_jobs, |d| {
                 let mut taken = 0;
                 while d.next().is_some() {
                     taken += 1;
@@ -349,5 +444,44 @@ mod tests {
         force(None);
         let panic = caught.unwrap_err();
         assert_eq!(panic.downcast_ref::<&str>(), Some(&"drawing failed"));
+    }
+
+    /// Jobs are done in the order handed, cloned to the drawing thread or
+    /// done on the training's (after the ones before them), and the last
+    /// ones, handed as the last rows are read, are done before the call
+    /// returns.
+    #[test]
+    fn every_job_is_done_in_the_order_handed() {
+        let t = 3 * RING + 17;
+        let handed: Vec<(usize, Vec<usize>)> = (0..t)
+            .filter(|i| i % 97 == 0 || *i + 3 >= t)
+            .map(|i| (i, vec![i; 1 + i % 3]))
+            .collect();
+        for on in [true, false] {
+            force(Some(on));
+            let mut done = Vec::new();
+            let side = |at: usize, job: &Vec<usize>| done.push((at, job.clone()));
+            let mut mb = MotorBabbling::new(coords(300, 2, 3), 2, 100);
+            let mut r = rng(4);
+            with_draws(
+                &mut mb,
+                &mut r,
+                t,
+                |_, _| {},
+                side,
+                |d| {
+                    for i in 0..t {
+                        d.next().unwrap();
+                        if let Some((at, job)) = handed.iter().find(|(at, _)| *at == i) {
+                            d.hand(*at, job, at % 2 == 0);
+                        }
+                    }
+                    Ok(())
+                },
+            )
+            .unwrap();
+            assert_eq!(done, handed, "ahead {on}");
+        }
+        force(None);
     }
 }

@@ -84,9 +84,21 @@ impl History {
         error: f64,
         winner_error: f64,
     ) {
+        self.record_counts(iteration, net.n_nodes(), net.n_edges(), error, winner_error);
+    }
+
+    /// [`History::record`] of a network of `nodes` nodes and `edges` edges.
+    pub fn record_counts(
+        &mut self,
+        iteration: usize,
+        nodes: usize,
+        edges: usize,
+        error: f64,
+        winner_error: f64,
+    ) {
         self.iteration.push(iteration as u64);
-        self.nodes.push(net.n_nodes() as u64);
-        self.edges.push(net.n_edges() as u64);
+        self.nodes.push(nodes as u64);
+        self.edges.push(edges as u64);
         self.validation_error.push(error);
         self.validation_error_winner.push(winner_error);
     }

@@ -515,17 +515,33 @@ impl Setup {
     /// no normalised copy is kept).
     #[inline]
     pub fn row(&mut self, row: usize) -> &[f64] {
-        let span = row * self.dim..(row + 1) * self.dim;
-        match (&self.normalised, self.normalize) {
-            (Some(n), _) => &n[span],
-            (None, false) => &self.raw[span],
-            (None, true) => {
-                for (c, (slot, &x)) in self.row.iter_mut().zip(&self.raw[span]).enumerate() {
-                    *slot = self.scale.forward_value(c, x);
-                }
-                &self.row
-            }
-        }
+        self.split().0.into_row(row)
+    }
+
+    /// The rows a training step reads and the history's recorder (`None`
+    /// when the history is off), borrowed apart: a STRAGEN run records on
+    /// its drawing thread while it trains (`draw_ahead.rs`).
+    pub fn split(&mut self) -> (StepRows<'_>, Option<Recorder<'_>>) {
+        let scale = self.normalize.then_some(&self.scale);
+        let rows = StepRows {
+            raw: &self.raw,
+            normalised: self.normalised.as_deref(),
+            dim: self.dim,
+            scale,
+            scratch: &mut self.row,
+        };
+        let learn = if self.normalize {
+            &self.history_learn
+        } else {
+            &self.history_raw
+        };
+        let recorder = self.history.as_mut().map(|history| Recorder {
+            history,
+            raw: &self.history_raw,
+            learn,
+            scale,
+        });
+        (rows, recorder)
     }
 
     /// Asks the CPU for row `row` of the learning data ahead of its use.
@@ -556,14 +572,81 @@ impl Setup {
     /// to the nearest node on them, and to the node the net itself picks.
     /// `None` when the history is off.
     pub fn history_error(&mut self, net: &Network) -> Option<(f64, f64)> {
-        let scale = self.normalize.then_some(&self.scale);
-        let history = self.history.as_mut()?;
-        let learn = if self.normalize {
-            &self.history_learn
-        } else {
-            &self.history_raw
-        };
-        Some(history.record(net, &self.history_raw, learn, scale))
+        Some(self.split().1?.record(net))
+    }
+}
+
+/// The learning rows of a [`Setup`], borrowed apart from its history.
+pub(crate) struct StepRows<'a> {
+    raw: &'a [f64],
+    normalised: Option<&'a Vec<f64>>,
+    dim: usize,
+    /// `None` unless the learning units are normalised.
+    scale: Option<&'a MinMax>,
+    /// Where a row normalised on the fly is written.
+    scratch: &'a mut [f64],
+}
+
+impl<'a> StepRows<'a> {
+    /// [`Setup::row`].
+    #[inline]
+    pub fn row(&mut self, row: usize) -> &[f64] {
+        let (raw, normalised, scale) = (self.raw, self.normalised, self.scale);
+        row_in(raw, normalised, self.dim, scale, self.scratch, row)
+    }
+
+    /// [`StepRows::row`], for as long as the setup is borrowed.
+    #[inline]
+    fn into_row(self, row: usize) -> &'a [f64] {
+        row_in(
+            self.raw,
+            self.normalised,
+            self.dim,
+            self.scale,
+            self.scratch,
+            row,
+        )
+    }
+}
+
+/// Row `row` of `raw` (`dim` columns) in learning units: from `normalised`
+/// when there is such a copy, else scaled by `scale` into `scratch` (or as
+/// it is without one).
+#[inline]
+fn row_in<'a>(
+    raw: &'a [f64],
+    normalised: Option<&'a Vec<f64>>,
+    dim: usize,
+    scale: Option<&MinMax>,
+    scratch: &'a mut [f64],
+    row: usize,
+) -> &'a [f64] {
+    let span = row * dim..(row + 1) * dim;
+    match (normalised, scale) {
+        (Some(n), _) => &n[span],
+        (None, None) => &raw[span],
+        (None, Some(scale)) => {
+            for (c, (slot, &x)) in scratch.iter_mut().zip(&raw[span]).enumerate() {
+                *slot = scale.forward_value(c, x);
+            }
+            scratch
+        }
+    }
+}
+
+/// The history's validation error of a [`Setup`], borrowed apart from its
+/// rows.
+pub(crate) struct Recorder<'a> {
+    history: &'a mut HistoryError,
+    raw: &'a [f64],
+    learn: &'a [f64],
+    scale: Option<&'a MinMax>,
+}
+
+impl Recorder<'_> {
+    /// [`Setup::history_error`].
+    pub fn record(&mut self, net: &Network) -> (f64, f64) {
+        self.history.record(net, self.raw, self.learn, self.scale)
     }
 }
 

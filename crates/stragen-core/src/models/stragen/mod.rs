@@ -320,6 +320,11 @@ impl Model for Stragen {
     }
 }
 
+/// The largest map whose history records are taken from a copy on the
+/// drawing thread (`draw_ahead.rs`): the copy of a larger one would cost
+/// the training more than the record it takes off it.
+const RECORD_COPY_MAX_NODES: usize = 16_384;
+
 /// A training run: the states in normalised units and the history's
 /// validation stream (a [`Setup`] whose features are the eta columns, so
 /// that streamed states join it as they join the other models'), Motor
@@ -420,17 +425,28 @@ impl Run {
         } = self;
         let p = &trainer.params;
         let schedule = HistorySchedule::new(p.history_every, &p.history_spacing)?;
-        // The rows are drawn ahead on a second core when there is one
-        // (`draw_ahead.rs`): the same rows in the same order.
+        // The rows are drawn ahead on a second core when there is one, and
+        // the history recorded there from copies of the network
+        // (`draw_ahead.rs`): the same rows in the same order, the same
+        // records.
         let (rows, features) = (setup.learn_rows(), setup.features.clone());
         let eta_of = move |row: usize, q: &mut [f64]| rows.cols(row, &features, q);
-        with_draws(mb, rng, t, eta_of, |draws| {
+        let (mut rows, mut recorder) = setup.split();
+        let recording = recorder.is_some();
+        let mut records = Vec::new();
+        let record = |done: usize, net: &Network| {
+            if let Some(recorder) = recorder.as_mut() {
+                let (err, won) = recorder.record(net);
+                records.push((done, net.n_nodes(), net.n_edges(), err, won));
+            }
+        };
+        with_draws(mb, rng, t, eta_of, record, |draws| {
             run_chunked(t, 0, grand_total, progress, |i| {
                 // None: the drawing thread failed, and its panic is raised
                 // once it is joined.
                 let row = draws.next().ok_or(StragenError::Interrupted)?;
                 let t = start + i;
-                trainer.step(setup.row(row), row, t);
+                trainer.step(rows.row(row), row, t);
                 let done = t + 1;
                 check_finite_every(
                     &trainer.net,
@@ -439,14 +455,16 @@ impl Run {
                     "STRAGEN",
                     "check eps_b, alpha_f and sigma_f",
                 )?;
-                if schedule.records_at(done, end) {
-                    if let Some((err, won)) = setup.history_error(&trainer.net) {
-                        trainer.history.record(done, &trainer.net, err, won);
-                    }
+                if recording && schedule.records_at(done, end) {
+                    let copy = trainer.net.n_nodes() <= RECORD_COPY_MAX_NODES;
+                    draws.hand(done, &trainer.net, copy);
                 }
                 Ok(())
             })
         })?;
+        for (done, nodes, edges, err, won) in records {
+            trainer.history.record_counts(done, nodes, edges, err, won);
+        }
         self.done = end;
         Ok(())
     }

@@ -45,7 +45,8 @@ pub fn prune_offline(
     let mut won = vec![false; net.n_nodes()];
     let mut used = vec![false; net.n_edges()];
     let read = |row: usize, out: &mut [f64]| eta_of(row, out);
-    with_draws(mb, rng, iterations, read, |draws| {
+    let no_jobs = |_: usize, _: &()| {};
+    with_draws(mb, rng, iterations, read, no_jobs, |draws| {
         run_chunked(iterations, offset, grand_total, progress, |_| {
             // None: the drawing thread failed, and its panic is raised once
             // it is joined.
