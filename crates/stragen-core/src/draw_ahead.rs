@@ -180,14 +180,19 @@ where
     }
 
     /// Has `side(at, job)` done, after every job handed over before: here
-    /// at once; drawing ahead, on the drawing thread from a clone of `job`
-    /// when `hand_over`, else here once the jobs before it are done (a job
-    /// too large to clone for what it saves).
-    pub(crate) fn hand(&mut self, at: usize, job: &J, hand_over: bool) {
+    /// at once. Drawing ahead, on the drawing thread from a clone of `job`
+    /// when `may_copy` and that thread has time to spare (half a ring of
+    /// rows drawn and not yet read), else here once the jobs before it are
+    /// done: the two threads share the jobs as their loads allow, in order.
+    /// `may_copy` is false for a job too large to clone for what it saves.
+    pub(crate) fn hand(&mut self, at: usize, job: &J, may_copy: bool) {
         match self {
             Draws::Here { side, .. } => side(at, job),
-            Draws::Ahead { ring, side, .. } => {
-                if hand_over {
+            Draws::Ahead {
+                ring, side, taken, ..
+            } => {
+                let ahead = ring.written.0.load(Ordering::Acquire) - *taken;
+                if may_copy && ahead >= RING / 2 {
                     lock(&ring.jobs).push_back((at, job.clone()));
                     ring.pending.fetch_add(1, Ordering::Release);
                     return;
