@@ -515,7 +515,9 @@ impl Setup {
     /// no normalised copy is kept).
     #[inline]
     pub fn row(&mut self, row: usize) -> &[f64] {
-        self.split().0.into_row(row)
+        let scale = self.normalize.then_some(&self.scale);
+        let normalised = self.normalised.as_deref();
+        row_in(&self.raw, normalised, self.dim, scale, &mut self.row, row)
     }
 
     /// The rows a training step reads and the history's recorder (`None`
@@ -587,32 +589,19 @@ pub(crate) struct StepRows<'a> {
     scratch: &'a mut [f64],
 }
 
-impl<'a> StepRows<'a> {
+impl StepRows<'_> {
     /// [`Setup::row`].
     #[inline]
     pub fn row(&mut self, row: usize) -> &[f64] {
         let (raw, normalised, scale) = (self.raw, self.normalised, self.scale);
         row_in(raw, normalised, self.dim, scale, self.scratch, row)
     }
-
-    /// [`StepRows::row`], for as long as the setup is borrowed.
-    #[inline]
-    fn into_row(self, row: usize) -> &'a [f64] {
-        row_in(
-            self.raw,
-            self.normalised,
-            self.dim,
-            self.scale,
-            self.scratch,
-            row,
-        )
-    }
 }
 
 /// Row `row` of `raw` (`dim` columns) in learning units: from `normalised`
 /// when there is such a copy, else scaled by `scale` into `scratch` (or as
 /// it is without one).
-#[inline]
+#[inline(always)]
 fn row_in<'a>(
     raw: &'a [f64],
     normalised: Option<&'a Vec<f64>>,
