@@ -234,6 +234,26 @@ def test_progress_callback_and_interrupt(cloud):
     assert np.array_equal(net.nodes, before[0]) and np.array_equal(net.edges, before[1])
 
 
+def test_an_interrupt_stops_the_draws_taken_ahead(cloud):
+    """Runs of 4096 iterations or more draw their Motor Babbling rows on a
+    second thread (docs/design.md, "Motor Babbling drawn ahead"): an
+    interrupt during training, or during the off-line pruning phase, still
+    raises at once and leaves the model as it was."""
+    data, groups = cloud
+    for online in (True, False):
+        net = stragen.Stragen(online=online, history_every=0).fit(data, 5000, groups=groups)
+        before = (net.nodes.copy(), net.edges.copy())
+        for at in (2000, 30_000):  # in training; in pruning (off-line: 20 000 more draws)
+
+            def stop(done, total, at=at):
+                if done >= min(at, total):
+                    raise KeyboardInterrupt
+
+            with pytest.raises(KeyboardInterrupt):
+                net.fit(data, 20_000, groups=groups, progress=stop)
+            assert np.array_equal(net.nodes, before[0]) and np.array_equal(net.edges, before[1])
+
+
 def test_save_load_round_trip(cloud, tmp_path):
     data, _ = cloud
     for online in (True, False):
