@@ -429,8 +429,8 @@ impl Run {
         // the history recorded there from copies of the network
         // (`draw_ahead.rs`): the same rows in the same order, the same
         // records.
-        let (rows, features) = (setup.learn_rows(), setup.features.clone());
-        let eta_of = move |row: usize, q: &mut [f64]| rows.cols(row, &features, q);
+        let (learn, features) = (setup.learn_rows(), setup.features.clone());
+        let eta_of = move |row: usize, q: &mut [f64]| learn.cols(row, &features, q);
         let (mut rows, mut recorder) = setup.split();
         let recording = recorder.is_some();
         let mut records = Vec::new();
