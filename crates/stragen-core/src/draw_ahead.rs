@@ -12,7 +12,9 @@
 //!
 //! Rows pass [`BLOCK`] at a time (one shared counter written a block, not a
 //! row), in a ring of [`RING`] rows; each side waits by spinning a little,
-//! then yielding its core.
+//! then yielding its core. The training can hand the drawing thread jobs
+//! too (STRAGEN's history records, from a copy of the network): they are
+//! done in the order handed, on whichever thread has the time.
 
 use crate::error::Result;
 use crate::sampling::{MotorBabbling, Rng};
