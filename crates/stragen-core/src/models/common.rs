@@ -156,60 +156,60 @@ fn keeps_normalised_copy(bytes: usize) -> bool {
     bytes <= NORMALISED_COPY_MAX_BYTES
 }
 
-/// Columns `cols` of row `row` of `raw` (`dim` columns) in learning units:
-/// from `normalised` when there is such a copy, else scaled by `scale` (or
-/// as they are without one).
-fn row_cols(
-    raw: &[f64],
-    normalised: Option<&Vec<f64>>,
-    dim: usize,
-    scale: Option<&MinMax>,
-    row: usize,
-    cols: &[usize],
-    out: &mut [f64],
-) {
-    let span = row * dim..(row + 1) * dim;
-    match (normalised, scale) {
-        (Some(n), _) => {
-            let x = &n[span];
-            out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]);
-        }
-        (None, None) => {
-            let x = &raw[span];
-            out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]);
-        }
-        (None, Some(scale)) => {
-            let x = &raw[span];
-            out.iter_mut()
-                .zip(cols)
-                .for_each(|(o, &c)| *o = scale.forward_value(c, x[c]));
-        }
-    }
-}
-
-/// A run's learning rows, shared with it ([`Setup::learn_rows`]).
-#[derive(Debug, Clone)]
-pub(crate) struct LearnRows {
-    raw: Arc<Vec<f64>>,
-    normalised: Option<Arc<Vec<f64>>>,
+/// A setup's learning rows, borrowed: what a training step reads, and what
+/// Motor Babbling drawn on a second thread reads at the same time
+/// (`draw_ahead.rs`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LearnRows<'a> {
+    raw: &'a [f64],
+    /// The rows in learning units, when a copy is kept.
+    normalised: Option<&'a [f64]>,
     dim: usize,
     /// `None` unless the learning units are normalised.
-    scale: Option<MinMax>,
+    scale: Option<&'a MinMax>,
 }
 
-impl LearnRows {
-    /// [`Setup::learn_row_cols`].
+impl<'a> LearnRows<'a> {
+    /// Columns `cols` of row `row` in learning units, written into `out`.
+    #[inline]
     pub fn cols(&self, row: usize, cols: &[usize], out: &mut [f64]) {
-        let normalised = self.normalised.as_deref();
-        row_cols(
-            &self.raw,
-            normalised,
-            self.dim,
-            self.scale.as_ref(),
-            row,
-            cols,
-            out,
-        );
+        let span = row * self.dim..(row + 1) * self.dim;
+        match (self.normalised, self.scale) {
+            (Some(n), _) => {
+                let x = &n[span];
+                out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]);
+            }
+            (None, None) => {
+                let x = &self.raw[span];
+                out.iter_mut().zip(cols).for_each(|(o, &c)| *o = x[c]);
+            }
+            (None, Some(scale)) => {
+                let x = &self.raw[span];
+                out.iter_mut()
+                    .zip(cols)
+                    .for_each(|(o, &c)| *o = scale.forward_value(c, x[c]));
+            }
+        }
+    }
+
+    /// Row `row` in learning units: in place when it is kept so, else
+    /// normalised into `scratch`.
+    #[inline(always)]
+    pub fn row<'s>(&self, row: usize, scratch: &'s mut [f64]) -> &'s [f64]
+    where
+        'a: 's,
+    {
+        let span = row * self.dim..(row + 1) * self.dim;
+        match (self.normalised, self.scale) {
+            (Some(n), _) => &n[span],
+            (None, None) => &self.raw[span],
+            (None, Some(scale)) => {
+                for (c, (slot, &x)) in scratch.iter_mut().zip(&self.raw[span]).enumerate() {
+                    *slot = scale.forward_value(c, x);
+                }
+                scratch
+            }
+        }
     }
 }
 
@@ -393,27 +393,17 @@ impl Setup {
 
     /// Columns `cols` of row `row` in learning units, written into `out`.
     pub fn learn_row_cols(&self, row: usize, cols: &[usize], out: &mut [f64]) {
-        let scale = self.normalize.then_some(&self.scale);
-        row_cols(
-            &self.raw,
-            self.normalised.as_deref(),
-            self.dim,
-            scale,
-            row,
-            cols,
-            out,
-        );
+        self.learn_rows().cols(row, cols, out);
     }
 
-    /// The learning rows as a value of their own, which another thread
-    /// reads while this setup trains (`draw_ahead.rs`): the data is shared,
-    /// not copied.
-    pub fn learn_rows(&self) -> LearnRows {
+    /// The learning rows, borrowed.
+    #[inline]
+    pub fn learn_rows(&self) -> LearnRows<'_> {
         LearnRows {
-            raw: Arc::clone(&self.raw),
-            normalised: self.normalised.clone(),
+            raw: &self.raw,
+            normalised: self.normalised.as_deref().map(Vec::as_slice),
             dim: self.dim,
-            scale: self.normalize.then(|| self.scale.clone()),
+            scale: self.normalize.then_some(&self.scale),
         }
     }
 
@@ -515,21 +505,22 @@ impl Setup {
     /// no normalised copy is kept).
     #[inline]
     pub fn row(&mut self, row: usize) -> &[f64] {
-        let scale = self.normalize.then_some(&self.scale);
-        let normalised = self.normalised.as_deref();
-        row_in(&self.raw, normalised, self.dim, scale, &mut self.row, row)
+        self.split().0.into_row(row)
     }
 
     /// The rows a training step reads and the history's recorder (`None`
     /// when the history is off), borrowed apart: a STRAGEN run records on
     /// its drawing thread while it trains (`draw_ahead.rs`).
+    #[inline(always)]
     pub fn split(&mut self) -> (StepRows<'_>, Option<Recorder<'_>>) {
         let scale = self.normalize.then_some(&self.scale);
         let rows = StepRows {
-            raw: &self.raw,
-            normalised: self.normalised.as_deref(),
-            dim: self.dim,
-            scale,
+            rows: LearnRows {
+                raw: &self.raw,
+                normalised: self.normalised.as_deref().map(Vec::as_slice),
+                dim: self.dim,
+                scale,
+            },
             scratch: &mut self.row,
         };
         let learn = if self.normalize {
@@ -578,48 +569,30 @@ impl Setup {
     }
 }
 
-/// The learning rows of a [`Setup`], borrowed apart from its history.
+/// The learning rows of a [`Setup`] and its scratch row, borrowed apart
+/// from its history.
 pub(crate) struct StepRows<'a> {
-    raw: &'a [f64],
-    normalised: Option<&'a Vec<f64>>,
-    dim: usize,
-    /// `None` unless the learning units are normalised.
-    scale: Option<&'a MinMax>,
+    rows: LearnRows<'a>,
     /// Where a row normalised on the fly is written.
     scratch: &'a mut [f64],
 }
 
-impl StepRows<'_> {
+impl<'a> StepRows<'a> {
     /// [`Setup::row`].
     #[inline]
     pub fn row(&mut self, row: usize) -> &[f64] {
-        let (raw, normalised, scale) = (self.raw, self.normalised, self.scale);
-        row_in(raw, normalised, self.dim, scale, self.scratch, row)
+        self.rows.row(row, self.scratch)
     }
-}
 
-/// Row `row` of `raw` (`dim` columns) in learning units: from `normalised`
-/// when there is such a copy, else scaled by `scale` into `scratch` (or as
-/// it is without one).
-#[inline(always)]
-fn row_in<'a>(
-    raw: &'a [f64],
-    normalised: Option<&'a Vec<f64>>,
-    dim: usize,
-    scale: Option<&MinMax>,
-    scratch: &'a mut [f64],
-    row: usize,
-) -> &'a [f64] {
-    let span = row * dim..(row + 1) * dim;
-    match (normalised, scale) {
-        (Some(n), _) => &n[span],
-        (None, None) => &raw[span],
-        (None, Some(scale)) => {
-            for (c, (slot, &x)) in scratch.iter_mut().zip(&raw[span]).enumerate() {
-                *slot = scale.forward_value(c, x);
-            }
-            scratch
-        }
+    /// The rows alone, which another thread may read meanwhile.
+    pub fn shared(&self) -> LearnRows<'a> {
+        self.rows
+    }
+
+    /// [`StepRows::row`], for as long as the setup is borrowed.
+    #[inline(always)]
+    fn into_row(self, row: usize) -> &'a [f64] {
+        self.rows.row(row, self.scratch)
     }
 }
 

@@ -429,9 +429,10 @@ impl Run {
         // the history recorded there from copies of the network
         // (`draw_ahead.rs`): the same rows in the same order, the same
         // records.
-        let (learn, features) = (setup.learn_rows(), setup.features.clone());
-        let eta_of = move |row: usize, q: &mut [f64]| learn.cols(row, &features, q);
+        let features = setup.features.clone();
         let (mut rows, mut recorder) = setup.split();
+        let learn = rows.shared();
+        let eta_of = move |row: usize, q: &mut [f64]| learn.cols(row, &features, q);
         let recording = recorder.is_some();
         let mut records = Vec::new();
         let record = |done: usize, net: &Network| {

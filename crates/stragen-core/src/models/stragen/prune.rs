@@ -44,9 +44,8 @@ pub fn prune_offline(
     let mut q = vec![0.0; net.eta().len()];
     let mut won = vec![false; net.n_nodes()];
     let mut used = vec![false; net.n_edges()];
-    let read = |row: usize, out: &mut [f64]| eta_of(row, out);
     let no_jobs = |_: usize, _: &()| {};
-    with_draws(mb, rng, iterations, read, no_jobs, |draws| {
+    with_draws(mb, rng, iterations, &eta_of, no_jobs, |draws| {
         run_chunked(iterations, offset, grand_total, progress, |_| {
             // None: the drawing thread failed, and its panic is raised once
             // it is joined.
