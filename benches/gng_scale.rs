@@ -30,6 +30,19 @@ fn effector_positions(n: usize) -> Vec<f64> {
     stragen_core::pages::copied(&raw)
 }
 
+/// A digest of the map's weights and edges, bit for bit: two
+/// builds that print the same digest learned the same map.
+fn map_digest(net: &stragen_core::graph::Network) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut mix = |v: u64| h = (h ^ v).wrapping_mul(0x0000_0100_0000_01b3).rotate_left(29);
+    net.all_weights().iter().for_each(|w| mix(w.to_bits()));
+    for e in net.edges() {
+        mix(u64::from(e.a) << 32 | u64::from(e.b));
+        mix(u64::from(e.age));
+    }
+    h
+}
+
 fn main() {
     let sizes: Vec<usize> = std::env::args()
         .skip(1)
@@ -67,9 +80,10 @@ fn main() {
         let per = start.elapsed().as_secs_f64() / signals as f64 * 1e9;
         let net = model.network().unwrap();
         println!(
-            "{} nodes, {} edges: {per:.0} ns a signal",
+            "{} nodes, {} edges: {per:.0} ns a signal (map {:016x})",
             net.n_nodes(),
-            net.n_edges()
+            net.n_edges(),
+            map_digest(net)
         );
     }
 }

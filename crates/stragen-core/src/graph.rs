@@ -531,8 +531,10 @@ impl Network {
         if a == b {
             return None;
         }
-        if let Some(e) = self.find_edge(a, b) {
-            return Some((e, false));
+        // Through `a`'s list alone: a step's winner's is in cache, and the
+        // second's length would be one more random load on a large map.
+        if let Some(&(_, e)) = self.adj.list(a).iter().find(|&&(n, _)| n as usize == b) {
+            return Some((e as usize, false));
         }
         let e = self.edges.len();
         let (lo, hi) = (a.min(b), a.max(b));

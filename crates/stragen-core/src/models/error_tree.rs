@@ -17,60 +17,110 @@
 /// errors.
 const TOLERANCE: f64 = 1e-12;
 
+/// Slots under one inner slot: one cache line of keys. The winner's key is
+/// set every signal, and its new stamp makes it the largest of most
+/// subtrees, so a set walks nearly to the root: eight-way, that walk is a
+/// third as many levels as a binary tree's, each one line (on a map of
+/// 5e4 nodes, 6 levels where a binary tree had 16). The largest of a set is
+/// the same whatever the tree's shape, so the candidates are too.
+const ARITY: usize = 8;
+
+/// [`ARITY`] slots of one level, in a cache line of their own.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+struct Line([f64; ARITY]);
+
+const EMPTY_LINE: Line = Line([f64::NEG_INFINITY; ARITY]);
+
+impl Line {
+    /// The largest of the line's slots (NaN ones ignored; `-inf` when all
+    /// are).
+    #[inline]
+    fn largest(&self) -> f64 {
+        self.0.iter().fold(f64::NEG_INFINITY, |m, &k| m.max(k))
+    }
+}
+
 /// Largest of a set of keys indexed `0..len`, with `set`, `push` and
 /// `swap_remove` in O(log len).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub(crate) struct ErrorTree {
     /// Number of leaves in use.
     len: usize,
-    /// Leaves at `cap..2 cap` (unused ones `-inf`), inner slot `k` the
-    /// larger of slots `2k` and `2k + 1`; slot 0 unused.
-    slots: Vec<f64>,
+    /// `levels[0]`: the keys by id, unused slots `-inf`; slot `j` of level
+    /// `l + 1`: the largest of line `j` of level `l`. The last level is one
+    /// line, whose largest is the largest key.
+    levels: Vec<Vec<Line>>,
+}
+
+impl Default for ErrorTree {
+    fn default() -> ErrorTree {
+        ErrorTree::from_keys(std::iter::empty())
+    }
+}
+
+/// Slot `i` of a level.
+#[inline]
+fn slot(level: &[Line], i: usize) -> f64 {
+    level[i / ARITY].0[i % ARITY]
+}
+
+#[inline]
+fn slot_mut(level: &mut [Line], i: usize) -> &mut f64 {
+    &mut level[i / ARITY].0[i % ARITY]
 }
 
 impl ErrorTree {
     /// A tree over `keys`.
     pub(crate) fn from_keys(keys: impl ExactSizeIterator<Item = f64>) -> ErrorTree {
         let len = keys.len();
-        let cap = len.next_power_of_two().max(1);
-        let mut slots = vec![f64::NEG_INFINITY; 2 * cap];
-        for (i, k) in keys.enumerate() {
-            slots[cap + i] = k;
-        }
-        for k in (1..cap).rev() {
-            slots[k] = slots[2 * k].max(slots[2 * k + 1]);
-        }
-        ErrorTree { len, slots }
+        ErrorTree::with_room(keys, len.div_ceil(ARITY).max(1))
     }
 
-    fn cap(&self) -> usize {
-        self.slots.len() / 2
+    /// A tree over `keys` with room for `lines` lines of leaves.
+    fn with_room(keys: impl ExactSizeIterator<Item = f64>, lines: usize) -> ErrorTree {
+        let len = keys.len();
+        let mut leaves = vec![EMPTY_LINE; lines.max(len.div_ceil(ARITY)).max(1)];
+        for (i, k) in keys.enumerate() {
+            *slot_mut(&mut leaves, i) = k;
+        }
+        let mut levels = vec![leaves];
+        while let Some(below) = levels.last().filter(|l| l.len() > 1) {
+            let mut up = vec![EMPTY_LINE; below.len().div_ceil(ARITY)];
+            for (j, line) in below.iter().enumerate() {
+                *slot_mut(&mut up, j) = line.largest();
+            }
+            levels.push(up);
+        }
+        ErrorTree { len, levels }
     }
 
     /// Key `i`.
     fn key(&self, i: usize) -> f64 {
-        self.slots[self.cap() + i]
+        slot(&self.levels[0], i)
     }
 
     /// Sets key `i` (`i < len`).
     pub(crate) fn set(&mut self, i: usize, key: f64) {
-        let mut k = self.cap() + i;
-        self.slots[k] = key;
-        while k > 1 {
-            k /= 2;
-            let m = self.slots[2 * k].max(self.slots[2 * k + 1]);
-            if self.slots[k] == m {
+        *slot_mut(&mut self.levels[0], i) = key;
+        let mut j = i / ARITY;
+        for l in 1..self.levels.len() {
+            let (below, up) = self.levels.split_at_mut(l);
+            let m = below[l - 1][j].largest();
+            let s = slot_mut(&mut up[0], j);
+            if *s == m {
                 break;
             }
-            self.slots[k] = m;
+            *s = m;
+            j /= ARITY;
         }
     }
 
     /// Appends a key (id `len`).
     pub(crate) fn push(&mut self, key: f64) {
-        if self.len == self.cap() {
+        if self.len == self.levels[0].len() * ARITY {
             let keys: Vec<f64> = (0..self.len).map(|i| self.key(i)).chain([key]).collect();
-            *self = ErrorTree::from_keys(keys.into_iter());
+            *self = ErrorTree::with_room(keys.into_iter(), 2 * self.levels[0].len());
             return;
         }
         self.len += 1;
@@ -94,24 +144,24 @@ impl ErrorTree {
     /// NaN.
     pub(crate) fn candidates(&self, out: &mut Vec<usize>) {
         out.clear();
-        let top = self.slots.get(1).copied().unwrap_or(f64::NEG_INFINITY);
+        let top_level = self.levels.len() - 1;
+        let top = self.levels[top_level][0].largest();
         if !top.is_finite() {
             out.extend(0..self.len);
             return;
         }
         let floor = top - TOLERANCE * (top.abs() + 1500.0);
-        let cap = self.cap();
         // Depth first, left to right: ids come out in increasing order.
-        let mut stack = vec![1usize];
-        while let Some(k) = stack.pop() {
-            if self.slots[k].is_nan() || self.slots[k] < floor {
+        let mut stack: Vec<(usize, usize)> = (0..ARITY).rev().map(|j| (top_level, j)).collect();
+        while let Some((l, j)) = stack.pop() {
+            let k = slot(&self.levels[l], j);
+            if k.is_nan() || k < floor {
                 continue;
             }
-            if k >= cap {
-                out.push(k - cap);
+            if l == 0 {
+                out.push(j);
             } else {
-                stack.push(2 * k + 1);
-                stack.push(2 * k);
+                stack.extend((0..ARITY).rev().map(|c| (l - 1, j * ARITY + c)));
             }
         }
     }
@@ -122,11 +172,19 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
-    /// Against a scan, through sets, pushes and swap-removes, with ties.
+    /// Against a scan, through sets, pushes and swap-removes, with ties:
+    /// from 5 keys (one line of leaves, growing to two levels) and from 700
+    /// (four levels).
     #[test]
     fn proposes_every_key_near_the_largest() {
+        for start in [5, 700] {
+            agrees_with_a_scan(start);
+        }
+    }
+
+    fn agrees_with_a_scan(start: usize) {
         let mut r = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(4);
-        let mut keys: Vec<f64> = (0..5).map(|_| r.random_range(0..4) as f64).collect();
+        let mut keys: Vec<f64> = (0..start).map(|_| r.random_range(0..4) as f64).collect();
         let mut tree = ErrorTree::from_keys(keys.iter().copied());
         let mut got = Vec::new();
         for step in 0..5000 {
