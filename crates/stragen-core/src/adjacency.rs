@@ -72,6 +72,14 @@ impl Adjacency {
         }
     }
 
+    /// Asks the CPU for node `i`'s block, which a later read will need.
+    #[inline]
+    pub fn prefetch(&self, i: usize) {
+        if let Some(b) = self.blocks.get(i) {
+            crate::prefetch::prefetch(b);
+        }
+    }
+
     /// The length of node `i`'s list.
     #[inline]
     pub fn degree(&self, i: usize) -> usize {

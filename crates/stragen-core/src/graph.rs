@@ -340,6 +340,15 @@ impl Network {
         self.sync_index(i);
     }
 
+    /// Asks the CPU for node `i`'s list of neighbours (maps of 4096 nodes
+    /// and more), so that work not needing it can run while it comes.
+    #[inline]
+    pub fn prefetch_adjacency(&self, i: usize) {
+        if self.n_nodes() >= PREFETCH_FROM_NODES {
+            self.adj.prefetch(i);
+        }
+    }
+
     /// Asks the CPU for what a winner's step reads of its neighbours (their
     /// weights, move counts and index entries, and the edges' ages), all at
     /// once: on a map too large for the caches these are a few dozen

@@ -558,12 +558,12 @@ impl Trainer {
             return;
         };
         let (s1, s2) = (nt.first, nt.second);
-        net.prefetch_neighbours(s1);
+        // Steps 5 and the winner's move before step 4 (they touch other
+        // data): the winner's error, key, utility and weights are worked
+        // out while its list of neighbours, a random cache line of a large
+        // map, is fetched.
+        net.prefetch_adjacency(s1);
         net.wins[s1] += 1;
-        // Step 4: connect, or refresh the edge's age.
-        if let Some((e, _)) = net.connect(s1, s2) {
-            *net.age_mut(e) = 0;
-        }
         // Step 5: squared distance on the features.
         self.decay.touch(net, s1);
         net.error[s1] += nt.first_sq;
@@ -576,8 +576,14 @@ impl Trainer {
             let u = self.utility.current(s, &self.decay) + (nt.second_sq - nt.first_sq);
             self.utility.set(s, u, &self.decay);
         }
-        // Step 6: the whole weight vector moves.
+        // Step 6, the winner: the whole weight vector moves.
         net.move_toward(s1, xi, p.eps_b);
+        // Step 4: connect, or refresh the edge's age.
+        net.prefetch_neighbours(s1);
+        if let Some((e, _)) = net.connect(s1, s2) {
+            *net.age_mut(e) = 0;
+        }
+        // Step 6, its neighbours (s2 among them now).
         net.move_neighbours_toward(s1, xi, p.eps_n);
         // Steps 7-8.
         self.ages.age_and_prune(net, s1, p.max_age);
