@@ -347,11 +347,11 @@ impl Trainer {
             return;
         };
         let (s1, s2) = (nt.first, nt.second);
+        // Steps 5-6 before step 4 (they read other data): the activity is
+        // worked out while the winner's list of neighbours, a random cache
+        // line of a large map, is fetched (as GNG's step does).
+        net.prefetch_adjacency(s1);
         net.wins[s1] += 1;
-        // Step 4: connect, or refresh the edge's age.
-        if let Some((e, _)) = net.connect(s1, s2) {
-            *net.age_mut(e) = 0;
-        }
         // Steps 5-6: activity on the features, firing counter before its update.
         let activity = (-nt.first_sq.sqrt()).exp();
         let h1 = net.firing[s1];
@@ -359,6 +359,11 @@ impl Trainer {
         let capped = p.max_nodes.is_some_and(|m| net.n_nodes() >= m);
         if wanted && capped && self.history.capped_at.is_none() {
             self.history.capped_at = Some(t as u64);
+        }
+        // Step 4: connect, or refresh the edge's age.
+        net.prefetch_neighbours(s1);
+        if let Some((e, _)) = net.connect(s1, s2) {
+            *net.age_mut(e) = 0;
         }
         if wanted && !capped {
             net.midpoint_to(s1, xi, &mut self.w_r);
