@@ -26,45 +26,6 @@ use std::sync::{Mutex, MutexGuard};
 const RING: usize = 4096;
 /// Rows published at once.
 const BLOCK: usize = 64;
-/// Runs shorter than this draw on the training thread: a thread's start
-/// (tens of microseconds) would cost more than the draws it takes over.
-const AHEAD_FROM: usize = 4096;
-
-#[cfg(test)]
-thread_local! {
-    /// Tests: `Some(on)` decides whether runs of this thread draw ahead,
-    /// whatever their length and the number of threads.
-    static FORCE: std::cell::Cell<Option<bool>> = const { std::cell::Cell::new(None) };
-}
-
-/// Tests: runs of this thread draw ahead (`Some(true)`), one by one
-/// (`Some(false)`), or as they would (`None`).
-#[cfg(test)]
-pub(crate) fn force(on: Option<bool>) {
-    FORCE.set(on);
-}
-
-/// Whether a run of `t` draws takes them on a second thread: when it is
-/// long enough to pay for the thread, and the thread count allows two.
-fn ahead(t: usize) -> bool {
-    #[cfg(test)]
-    if let Some(on) = FORCE.get() {
-        return on;
-    }
-    t >= AHEAD_FROM && threads() >= 2
-}
-
-/// The threads the library's parallel work uses, as rayon counts them
-/// (`RAYON_NUM_THREADS` when set, which a Dask worker sets to 1, else the
-/// CPUs this process may use), read without starting rayon's pool: a
-/// training starts no pool.
-fn threads() -> usize {
-    std::env::var("RAYON_NUM_THREADS")
-        .ok()
-        .and_then(|v| v.parse::<usize>().ok())
-        .filter(|&n| n > 0)
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-}
 
 /// A counter in a cache line of its own, so that the two threads' counters
 /// do not share one.
@@ -237,7 +198,7 @@ where
     J: Clone + Send,
     S: FnMut(usize, &J) + Send,
 {
-    if !ahead(t) {
+    if !crate::second_core::allowed(t) {
         return train(&mut Draws::Here {
             mb,
             rng,
@@ -317,6 +278,7 @@ mod tests {
     use super::*;
     use crate::error::StragenError;
     use crate::sampling::{rng, unit};
+    use crate::second_core::force;
 
     fn coords(n: usize, k: usize, seed: u64) -> Vec<f64> {
         let mut r = rng(seed);

@@ -84,7 +84,9 @@ pub mod persist;
 pub mod plan;
 pub(crate) mod prefetch;
 pub mod progress;
+pub(crate) mod records_aside;
 pub mod robot;
 pub mod sampling;
+pub(crate) mod second_core;
 
 pub use error::{Result, StragenError};

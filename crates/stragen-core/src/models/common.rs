@@ -12,6 +12,7 @@ use crate::layout::Layout;
 use crate::metrics::{babbling_rows, History};
 use crate::normalize::MinMax;
 use crate::progress::{check_finite_every, run_chunked};
+use crate::records_aside::with_records;
 use crate::sampling::{below, RandomOrder, Rng};
 use crate::{Result, StragenError};
 use serde_json::{Map, Value};
@@ -189,6 +190,16 @@ impl<'a> LearnRows<'a> {
                     .zip(cols)
                     .for_each(|(o, &c)| *o = scale.forward_value(c, x[c]));
             }
+        }
+    }
+
+    /// Asks the CPU for row `row` (as the values [`LearnRows::row`] reads),
+    /// which a later step will read.
+    #[inline]
+    pub fn prefetch(&self, row: usize) {
+        let values = self.normalised.unwrap_or(self.raw);
+        if let Some(x) = values.get(row * self.dim) {
+            crate::prefetch::prefetch(x);
         }
     }
 
@@ -537,16 +548,6 @@ impl Setup {
         (rows, recorder)
     }
 
-    /// Asks the CPU for row `row` of the learning data ahead of its use.
-    #[inline]
-    pub fn prefetch_row(&self, row: usize) {
-        let at = row * self.dim;
-        let values = self.normalised.as_deref().unwrap_or(&self.raw);
-        if let Some(x) = values.get(at) {
-            crate::prefetch::prefetch(x);
-        }
-    }
-
     /// Two random distinct data rows (thesis 4.1 and 5.1 step 1).
     pub fn two_rows(&self, r: &mut Rng) -> [usize; 2] {
         let n = self.n_rows();
@@ -559,13 +560,6 @@ impl Setup {
     /// (the naive twin of its nearest-node caches, for the tests).
     pub fn naive_history(&mut self) {
         self.history = self.history.take().map(HistoryError::naive);
-    }
-
-    /// Validation errors of `net` in raw units of the validation columns:
-    /// to the nearest node on them, and to the node the net itself picks.
-    /// `None` when the history is off.
-    pub fn history_error(&mut self, net: &Network) -> Option<(f64, f64)> {
-        Some(self.split().1?.record(net))
     }
 }
 
@@ -582,6 +576,12 @@ impl<'a> StepRows<'a> {
     #[inline]
     pub fn row(&mut self, row: usize) -> &[f64] {
         self.rows.row(row, self.scratch)
+    }
+
+    /// [`LearnRows::prefetch`].
+    #[inline]
+    pub fn prefetch(&self, row: usize) {
+        self.rows.prefetch(row);
     }
 
     /// The rows alone, which another thread may read meanwhile.
@@ -606,7 +606,8 @@ pub(crate) struct Recorder<'a> {
 }
 
 impl Recorder<'_> {
-    /// [`Setup::history_error`].
+    /// Validation errors of `net` in raw units of the validation columns:
+    /// to the nearest node on them, and to the node the net itself picks.
     pub fn record(&mut self, net: &Network) -> (f64, f64) {
         self.history.record(net, self.raw, self.learn, self.scale)
     }
@@ -801,24 +802,33 @@ impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
         // Data in the caches (a 40 000-row two-link set is 2 MB) is not
         // worth the generator's extra draw a signal.
         let prefetch = setup.raw_bytes() >= crate::pages::HUGE_BYTES;
-        run_chunked(t, 0, t, progress, |i| {
-            let row = order.next(rng);
-            // The next row is a random one of perhaps millions: its load
-            // starts now, behind this step.
-            if prefetch {
-                setup.prefetch_row(order.peek(rng));
-            }
-            let done = start + i + 1;
-            trainer.step(setup.row(row), done);
-            check_finite_every(trainer.net(), done, done == end, T::NAME, T::UNSTABLE)?;
-            if schedule.records_at(done, end) {
-                let (net, history) = trainer.parts();
-                if let Some((err, won)) = setup.history_error(net) {
-                    history.record(done, net, err, won);
+        let (mut rows, recorder) = setup.split();
+        let recording = recorder.is_some();
+        let mut recorder = recorder;
+        // The records are taken on a second core when there is one
+        // (`records_aside.rs`): the same records, in the same order.
+        let record = |net: &Network| recorder.as_mut().map_or((0.0, 0.0), |r| r.record(net));
+        let ((), records) = with_records(if recording { t } else { 0 }, record, |records| {
+            run_chunked(t, 0, t, progress, |i| {
+                let row = order.next(rng);
+                // The next row is a random one of perhaps millions: its load
+                // starts now, behind this step.
+                if prefetch {
+                    rows.prefetch(order.peek(rng));
                 }
-            }
-            Ok(())
+                let done = start + i + 1;
+                trainer.step(rows.row(row), done);
+                check_finite_every(trainer.net(), done, done == end, T::NAME, T::UNSTABLE)?;
+                if recording && schedule.records_at(done, end) {
+                    records.take(done, trainer.net());
+                }
+                Ok(())
+            })
         })?;
+        let history = trainer.parts().1;
+        for (done, nodes, edges, err, won) in records {
+            history.record_counts(done, nodes, edges, err, won);
+        }
         self.done = end;
         Ok(())
     }

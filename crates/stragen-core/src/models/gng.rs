@@ -1158,6 +1158,39 @@ pub(crate) mod tests {
         }
     }
 
+    /// The history recorded on a second thread is the history recorded one
+    /// by one (docs/design.md, "History records aside"), for GNG and GWR,
+    /// normalised or not, through a `partial_fit`; the maps are the same.
+    #[test]
+    fn records_aside_are_the_records_one_by_one() {
+        let data = annulus(800, 5);
+        for (kind, normalize) in [("gng", false), ("gng", true), ("gwr", false)] {
+            let runs = [true, false].map(|aside| {
+                crate::second_core::force(Some(aside));
+                let params = serde_json::json!({
+                    "features": ["effector"],
+                    "normalize": normalize,
+                    "history_every": 300,
+                    "history_spacing": "uniform",
+                });
+                let mut m = crate::models::registry::build_json(kind, &params).unwrap();
+                m.fit(&data, 5_000, &mut |_, _| true).unwrap();
+                m.partial_fit(&data, 3_000, &mut |_, _| true).unwrap();
+                let state = m.trained().unwrap();
+                let bits: Vec<u64> = state
+                    .network
+                    .all_weights()
+                    .iter()
+                    .map(|v| v.to_bits())
+                    .collect();
+                (bits, state.network.edges().to_vec(), state.history.clone())
+            });
+            crate::second_core::force(None);
+            assert_eq!(runs[0].2.iteration.len(), 28, "{kind}");
+            assert!(runs[0] == runs[1], "{kind}, normalize {normalize}");
+        }
+    }
+
     #[test]
     fn same_seed_same_network() {
         let data = annulus(800, 5);

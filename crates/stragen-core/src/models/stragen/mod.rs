@@ -16,6 +16,7 @@ use crate::layout::Layout;
 use crate::metrics::{babbling_rows_of, babbling_rows_reading, History};
 use crate::progress::{check_finite_every, run_chunked};
 use crate::sampling::{rng, MotorBabbling, Rng};
+use crate::second_core::RECORD_COPY_MAX_NODES;
 use crate::{Result, StragenError};
 use prune::{prune_offline, PruneReport};
 use rate::Rate;
@@ -319,11 +320,6 @@ impl Model for Stragen {
         Box::new(self.clone())
     }
 }
-
-/// The largest map whose history records are taken from a copy on the
-/// drawing thread (`draw_ahead.rs`): the copy of a larger one would cost
-/// the training more than the record it takes off it.
-const RECORD_COPY_MAX_NODES: usize = 16_384;
 
 /// A training run: the states in normalised units and the history's
 /// validation stream (a [`Setup`] whose features are the eta columns, so
@@ -735,7 +731,7 @@ mod tests {
         let mut online_maps = Vec::new();
         for (online, in_place) in [(true, false), (false, false), (true, true)] {
             let runs = [true, false].map(|ahead| {
-                crate::draw_ahead::force(Some(ahead));
+                crate::second_core::force(Some(ahead));
                 NORMALISE_ON_THE_FLY.set(in_place);
                 let mut m = Stragen::new(StragenParams {
                     online,
@@ -751,7 +747,7 @@ mod tests {
                 NORMALISE_ON_THE_FLY.set(false);
                 (seen, m.history().clone())
             });
-            crate::draw_ahead::force(None);
+            crate::second_core::force(None);
             assert!(runs[0] == runs[1], "online {online}, in place {in_place}");
             if online {
                 online_maps.push(runs[0].0.clone());
