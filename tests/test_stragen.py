@@ -91,6 +91,10 @@ before = threads()
 rng = np.random.default_rng(7)
 starts, goals = d[rng.integers(0, len(d), 300)], d[rng.integers(0, len(d), 300)]
 h = hashlib.sha256(net.nodes.tobytes() + net.edges.tobytes())
+gng = stragen.GNG(features=["effector"], seed=5, history_every=250).fit(d, 5000, groups=g)
+h.update(gng.nodes.tobytes() + gng.edges.tobytes())
+for key in ("iteration", "nodes", "validation_error", "validation_error_winner"):
+    h.update(np.asarray(gng.history[key]).tobytes())
 for method in ("diffusion", "dijkstra", "bfs"):
     for p in stragen.plan_many(net, starts, goals, method=method, criterion="effector"):
         h.update(p.nodes.tobytes() + np.float64(p.length).tobytes())
@@ -111,7 +115,8 @@ def test_same_result_at_any_thread_count():
     length, energy and neighbour pair is the same, bit for bit, and a batch
     equals the serial plans. The fit's 5000 iterations draw their Motor
     Babbling rows on a second thread with 2 and 3 threads, one by one with
-    1: the same map."""
+    1: the same map; so does GNG's history, recorded on a second thread
+    with 2 and 3."""
     script = THREADED_SCRIPT.format(tests=os.path.dirname(__file__))
     digests = set()
     for threads in (1, 2, 3):

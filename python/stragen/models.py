@@ -88,10 +88,11 @@ class _Network:
         Releases the GIL while training, and while copying ``data`` (held
         once by the model: do not write to the array from another thread
         during the call). Ctrl-C raises ``KeyboardInterrupt`` and leaves the
-        model as it was before the call. A STRAGEN run of 4096 iterations or
-        more draws its Motor Babbling samples and records its history on a
-        second thread where two are allowed (``RAYON_NUM_THREADS``, else the
-        CPUs): the same map, bit for bit, as with ``RAYON_NUM_THREADS=1``.
+        model as it was before the call. A run of 4096 iterations or more
+        records its history on a second thread where two are allowed
+        (``RAYON_NUM_THREADS``, else the CPUs), and a STRAGEN run draws its
+        Motor Babbling samples there too: the same map and history, bit for
+        bit, as with ``RAYON_NUM_THREADS=1``.
         """
         return self._train("fit", data, "t_max", t_max, groups, progress)
 
