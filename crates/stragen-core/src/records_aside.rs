@@ -13,7 +13,7 @@ use crate::error::Result;
 use crate::graph::Network;
 use crate::second_core::RECORD_COPY_MAX_NODES;
 use std::sync::mpsc::{sync_channel, SyncSender};
-use std::thread::{Scope, ScopedJoinHandle};
+use std::thread::ScopedJoinHandle;
 
 /// Copies handed over and not yet recorded, at most: a run recording
 /// faster than the second thread keeps up waits instead of piling copies.
@@ -93,7 +93,7 @@ where
         let r = train(&mut records)?;
         return Ok((r, records.take_back().1));
     }
-    std::thread::scope(|s: &Scope<'_, '_>| {
+    std::thread::scope(|s| {
         let (to, from) = sync_channel::<(usize, Network)>(QUEUE);
         let mut record = record;
         let taking = s.spawn(move || {

@@ -520,8 +520,8 @@ impl Setup {
     }
 
     /// The rows a training step reads and the history's recorder (`None`
-    /// when the history is off), borrowed apart: a STRAGEN run records on
-    /// its drawing thread while it trains (`draw_ahead.rs`).
+    /// when the history is off), borrowed apart: a run records on a second
+    /// thread while it trains (`draw_ahead.rs`, `records_aside.rs`).
     #[inline(always)]
     pub fn split(&mut self) -> (StepRows<'_>, Option<Recorder<'_>>) {
         let scale = self.normalize.then_some(&self.scale);
@@ -737,8 +737,8 @@ pub(crate) trait SignalStep: Clone {
     }
     /// The history recorded so far.
     fn history(&self) -> &History;
-    /// The network and the history, to record one into the other.
-    fn parts(&mut self) -> (&Network, &mut History);
+    /// The history, to append records to.
+    fn history_mut(&mut self) -> &mut History;
 }
 
 /// A GNG or GWR training run: setup, generator, signal order (thesis 4.1
@@ -802,11 +802,12 @@ impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
         // Data in the caches (a 40 000-row two-link set is 2 MB) is not
         // worth the generator's extra draw a signal.
         let prefetch = setup.raw_bytes() >= crate::pages::HUGE_BYTES;
-        let (mut rows, recorder) = setup.split();
+        let (mut rows, mut recorder) = setup.split();
         let recording = recorder.is_some();
-        let mut recorder = recorder;
         // The records are taken on a second core when there is one
-        // (`records_aside.rs`): the same records, in the same order.
+        // (`records_aside.rs`): the same records, in the same order. A run
+        // without a history never calls `record`, and starts no thread:
+        // `with_records` is told of no iterations.
         let record = |net: &Network| recorder.as_mut().map_or((0.0, 0.0), |r| r.record(net));
         let ((), records) = with_records(if recording { t } else { 0 }, record, |records| {
             run_chunked(t, 0, t, progress, |i| {
@@ -825,7 +826,7 @@ impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
                 Ok(())
             })
         })?;
-        let history = trainer.parts().1;
+        let history = trainer.history_mut();
         for (done, nodes, edges, err, won) in records {
             history.record_counts(done, nodes, edges, err, won);
         }

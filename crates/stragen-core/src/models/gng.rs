@@ -472,8 +472,8 @@ impl SignalStep for Trainer {
         &self.history
     }
 
-    fn parts(&mut self) -> (&Network, &mut History) {
-        (&self.net, &mut self.history)
+    fn history_mut(&mut self) -> &mut History {
+        &mut self.history
     }
 }
 
