@@ -38,7 +38,9 @@ Peers, each skipped with a printed reason when it is not available:
 * ``stragen.GNG`` with ``history_every=0`` (the history's validation error
   costs as much as training), on the same 2-column array; and, as a second
   row, on the 6-column rows learning on the ``effector`` group (the usual
-  call: the nodes carry the joint angles along).
+  call: the nodes carry the joint angles along); and, as a third, that call
+  with the default history (``history_every=500``, log-spaced records), what
+  a user who sets nothing runs.
 
 Not compared: ``neupy`` (its ``GrowingNeuralGas`` needs Theano or
 TensorFlow 1.x: on Python 3.11 pip can only install neupy 0.6.5, whose
@@ -279,8 +281,10 @@ def run_numpy(x: np.ndarray, start: tuple[int, int], signals: np.ndarray, repeat
 def run_stragen(data: Any, repeats: int, seed: int, label: str, **kw: Any) -> dict[str, Any]:
     import stragen
 
+    kw = {"history_every": 0, **kw}
+
     def once() -> Any:
-        net = stragen.GNG(**PARAMS, history_every=0, seed=seed, **kw)
+        net = stragen.GNG(**PARAMS, seed=seed, **kw)
         return net.fit(data, SIGNALS)
 
     once()  # warm-up
@@ -347,6 +351,17 @@ def main() -> None:
             "stragen 6-col",
             lambda: run_stragen(
                 ds, args.stragen_repeats, args.seed, " (6-col rows, features=effector)", features=["effector"]
+            ),
+        ),
+        (
+            "stragen default",
+            lambda: run_stragen(
+                ds,
+                args.stragen_repeats,
+                args.seed,
+                " (6-col rows, features=effector, the default history)",
+                features=["effector"],
+                history_every=500,
             ),
         ),
         ("numpy", lambda: run_numpy(x, start, signals, args.repeats)),

@@ -635,6 +635,36 @@ mod tests {
         }
     }
 
+    /// With a periodic column, a move of any length is each column's
+    /// `Topology::toward`, bit for bit, across the seam too.
+    #[test]
+    fn moves_on_circles_of_every_length_are_each_columns_toward() {
+        use std::f64::consts::PI;
+        for dim in 1..12 {
+            let topologies: Vec<Topology> = (0..dim)
+                .map(|k| match k % 3 {
+                    0 => Topology::Linear,
+                    1 => Topology::periodic(2.0 * PI).unwrap(),
+                    _ => Topology::periodic(1.5).unwrap(),
+                })
+                .collect();
+            let lo: Vec<f64> = (0..dim).map(|k| -0.4 * k as f64).collect();
+            let space = ColumnSpace::new(topologies.clone(), lo.clone()).unwrap();
+            for rate in [0.1, 0.5, 0.9] {
+                // Values near the ends of their ranges, targets across the
+                // seam.
+                let mut w: Vec<f64> = (0..dim).map(|k| lo[k] + 0.05 * (k + 1) as f64).collect();
+                let x: Vec<f64> = (0..dim).map(|k| lo[k] + 1.45 - 0.01 * k as f64).collect();
+                let want: Vec<u64> = (0..dim)
+                    .map(|k| topologies[k].toward(w[k], x[k], rate, lo[k]).to_bits())
+                    .collect();
+                space.move_toward(&mut w, &x, rate);
+                let got: Vec<u64> = w.iter().map(|v| v.to_bits()).collect();
+                assert_eq!(got, want, "{dim} columns, rate {rate}");
+            }
+        }
+    }
+
     #[test]
     fn a_column_space_moves_each_column_by_its_topology() {
         use std::f64::consts::{PI, TAU};

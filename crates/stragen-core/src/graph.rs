@@ -387,25 +387,42 @@ impl Network {
 
     #[inline(always)]
     fn move_each(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
-        if self.space.is_linear() {
-            match self.eta.len() {
-                1 => return self.move_all_fixed::<1>(ids, x, rate),
-                2 => return self.move_all_fixed::<2>(ids, x, rate),
-                3 => return self.move_all_fixed::<3>(ids, x, rate),
-                4 => return self.move_all_fixed::<4>(ids, x, rate),
-                _ => {}
-            }
+        if !self.space.is_linear() {
+            return self.move_each_on_circles(ids, x, rate);
         }
-        for i in ids {
-            self.move_one(i as usize, x, rate);
+        match self.eta.len() {
+            1 => self.move_all_fixed::<1, true>(ids, x, rate),
+            2 => self.move_all_fixed::<2, true>(ids, x, rate),
+            3 => self.move_all_fixed::<3, true>(ids, x, rate),
+            4 => self.move_all_fixed::<4, true>(ids, x, rate),
+            _ => ids.for_each(|i| self.move_one(i as usize, x, rate)),
+        }
+    }
+
+    /// [`Network::move_each`] on a space with a periodic column (a robot's
+    /// full-circle joint among the columns): the same fixed-size path, each
+    /// weight vector moved along its columns' topology, apart so that the
+    /// linear path stays small where the learners inline it. A node at a
+    /// time, the two-link dataset's periodic angles made GNG's 40 000-signal
+    /// fit 10.5 ms against 7.5 for the same rows as a plain array; this
+    /// way, 9.5.
+    #[inline(never)]
+    fn move_each_on_circles(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
+        match self.eta.len() {
+            1 => self.move_all_fixed::<1, false>(ids, x, rate),
+            2 => self.move_all_fixed::<2, false>(ids, x, rate),
+            3 => self.move_all_fixed::<3, false>(ids, x, rate),
+            4 => self.move_all_fixed::<4, false>(ids, x, rate),
+            _ => ids.for_each(|i| self.move_one(i as usize, x, rate)),
         }
     }
 
     /// The eta columns are read once for the list and each node's weights
     /// sliced once: calling [`Network::sync_fixed`] a node instead cost
-    /// 3 M of a 40k GNG fit's 72 M instructions.
+    /// 3 M of a 40k GNG fit's 72 M instructions. `LINEAR`: every column is
+    /// linear (else the space's topology moves each column).
     #[inline(always)]
-    fn move_all_fixed<const K: usize>(
+    fn move_all_fixed<const K: usize, const LINEAR: bool>(
         &mut self,
         ids: impl Iterator<Item = u32>,
         x: &[f64],
@@ -416,7 +433,11 @@ impl Network {
         for i in ids {
             let i = i as usize;
             let w = &mut self.weights[i * dim..(i + 1) * dim];
-            crate::geometry::move_linear(w, x, rate);
+            if LINEAR {
+                crate::geometry::move_linear(w, x, rate);
+            } else {
+                self.space.move_toward(w, x, rate);
+            }
             let p: [f64; K] = std::array::from_fn(|j| w[eta[j]]);
             self.moves[i] = self.moves[i].saturating_add(1);
             self.index.set_fixed(i, p);
@@ -862,7 +883,11 @@ mod tests {
             (3, false),
             (4, false),
             (5, false),
+            (1, true),
             (2, true),
+            (3, true),
+            (4, true),
+            (5, true),
         ] {
             let eta: Vec<usize> = (0..k).map(|j| (2 * j + 1) % 6).collect();
             let mut one = Network::new(6, eta);
@@ -887,15 +912,17 @@ mod tests {
                     .map(|_| crate::sampling::below(&mut r, 40) as u32)
                     .collect();
                 let x = point(&mut r);
+                // The oracle: each node by the path of any space and any
+                // number of eta columns.
                 for &i in &ids {
-                    one.move_toward(i as usize, &x, 0.3);
+                    one.move_one(i as usize, &x, 0.3);
                 }
                 all.move_all_toward(&ids, &x, 0.3);
                 // A node's neighbours, read in place from its list.
                 let c = crate::sampling::below(&mut r, 40);
                 let x = point(&mut r);
                 for n in one.neighbors(c).collect::<Vec<_>>() {
-                    one.move_toward(n, &x, 0.3);
+                    one.move_one(n, &x, 0.3);
                 }
                 all.move_neighbours_toward(c, &x, 0.3);
             }
