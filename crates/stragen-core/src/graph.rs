@@ -387,15 +387,10 @@ impl Network {
 
     #[inline(always)]
     fn move_each(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
-        if !self.space.is_linear() {
-            return self.move_each_on_circles(ids, x, rate);
-        }
-        match self.eta.len() {
-            1 => self.move_all_fixed::<1, true>(ids, x, rate),
-            2 => self.move_all_fixed::<2, true>(ids, x, rate),
-            3 => self.move_all_fixed::<3, true>(ids, x, rate),
-            4 => self.move_all_fixed::<4, true>(ids, x, rate),
-            _ => ids.for_each(|i| self.move_one(i as usize, x, rate)),
+        if self.space.is_linear() {
+            self.move_each_fixed::<true>(ids, x, rate);
+        } else {
+            self.move_each_on_circles(ids, x, rate);
         }
     }
 
@@ -408,11 +403,23 @@ impl Network {
     /// way, 9.5.
     #[inline(never)]
     fn move_each_on_circles(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
+        self.move_each_fixed::<false>(ids, x, rate);
+    }
+
+    /// The fixed-size path for 1 to 4 eta columns, the per-node path past
+    /// them. `LINEAR`: every column is linear.
+    #[inline(always)]
+    fn move_each_fixed<const LINEAR: bool>(
+        &mut self,
+        ids: impl Iterator<Item = u32>,
+        x: &[f64],
+        rate: f64,
+    ) {
         match self.eta.len() {
-            1 => self.move_all_fixed::<1, false>(ids, x, rate),
-            2 => self.move_all_fixed::<2, false>(ids, x, rate),
-            3 => self.move_all_fixed::<3, false>(ids, x, rate),
-            4 => self.move_all_fixed::<4, false>(ids, x, rate),
+            1 => self.move_all_fixed::<1, LINEAR>(ids, x, rate),
+            2 => self.move_all_fixed::<2, LINEAR>(ids, x, rate),
+            3 => self.move_all_fixed::<3, LINEAR>(ids, x, rate),
+            4 => self.move_all_fixed::<4, LINEAR>(ids, x, rate),
             _ => ids.for_each(|i| self.move_one(i as usize, x, rate)),
         }
     }
