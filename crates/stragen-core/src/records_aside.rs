@@ -45,7 +45,7 @@ impl<'scope, F: FnMut(&Network) -> (f64, f64) + Send> Records<'scope, F> {
         if let Records::Aside { to, .. } = self {
             if net.n_nodes() <= RECORD_COPY_MAX_NODES {
                 // A send fails only once the recording thread has ended,
-                // by a panic, which `finish` raises.
+                // by a panic, which `take_back` raises as it joins it.
                 let _ = to.send((at, net.clone()));
                 return;
             }
@@ -58,7 +58,8 @@ impl<'scope, F: FnMut(&Network) -> (f64, f64) + Send> Records<'scope, F> {
         }
     }
 
-    /// The recorder and the records so far, the second thread's ended.
+    /// The recorder and the records so far; the second thread, if any, is
+    /// ended and joined.
     fn take_back(&mut self) -> Done<F> {
         match std::mem::replace(self, Records::Moving) {
             Records::Here { record, out } => (record, out),
