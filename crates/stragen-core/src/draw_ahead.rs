@@ -27,6 +27,9 @@ const RING: usize = 4096;
 /// Rows published at once.
 const BLOCK: usize = 64;
 
+/// The `side` of a run that hands no job (pruning, the tests).
+pub(crate) fn no_jobs(_: usize, _: &()) {}
+
 /// A counter in a cache line of its own, so that the two threads' counters
 /// do not share one.
 #[repr(align(128))]
@@ -284,9 +287,6 @@ mod tests {
         let mut r = rng(seed);
         (0..n * k).map(|_| unit(&mut r)).collect()
     }
-
-    /// A side that is never handed a job.
-    fn no_jobs(_: usize, _: &()) {}
 
     /// The rows a sampler draws one by one, and the sampler and generator
     /// after them.

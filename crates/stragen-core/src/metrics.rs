@@ -74,33 +74,42 @@ pub struct History {
     pub capped_at: Option<u64>,
 }
 
-impl History {
-    /// Appends one record: the network's size and its two validation errors
-    /// (nearest on the group, and the model's own winner).
-    pub fn record(
-        &mut self,
-        iteration: usize,
-        net: &crate::graph::Network,
-        error: f64,
-        winner_error: f64,
-    ) {
-        self.record_counts(iteration, net.n_nodes(), net.n_edges(), error, winner_error);
-    }
+/// One history record, taken apart from the history (on another thread,
+/// from a copy of the network): the iteration, the map's size and its two
+/// validation errors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Record {
+    pub iteration: usize,
+    pub nodes: usize,
+    pub edges: usize,
+    pub error: f64,
+    pub winner_error: f64,
+}
 
-    /// [`History::record`] of a network of `nodes` nodes and `edges` edges.
-    pub fn record_counts(
-        &mut self,
-        iteration: usize,
-        nodes: usize,
-        edges: usize,
-        error: f64,
-        winner_error: f64,
-    ) {
-        self.iteration.push(iteration as u64);
-        self.nodes.push(nodes as u64);
-        self.edges.push(edges as u64);
-        self.validation_error.push(error);
-        self.validation_error_winner.push(winner_error);
+impl Record {
+    /// The record of `net` at `iteration`, with its two validation errors
+    /// (nearest on the group, and the model's own winner).
+    pub(crate) fn of(iteration: usize, net: &crate::graph::Network, errors: (f64, f64)) -> Record {
+        Record {
+            iteration,
+            nodes: net.n_nodes(),
+            edges: net.n_edges(),
+            error: errors.0,
+            winner_error: errors.1,
+        }
+    }
+}
+
+impl History {
+    /// Appends the records, in order.
+    pub(crate) fn append(&mut self, records: impl IntoIterator<Item = Record>) {
+        for r in records {
+            self.iteration.push(r.iteration as u64);
+            self.nodes.push(r.nodes as u64);
+            self.edges.push(r.edges as u64);
+            self.validation_error.push(r.error);
+            self.validation_error_winner.push(r.winner_error);
+        }
     }
 }
 

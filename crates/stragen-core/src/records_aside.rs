@@ -11,6 +11,7 @@
 
 use crate::error::Result;
 use crate::graph::Network;
+use crate::metrics::Record;
 use crate::second_core::RECORD_COPY_MAX_NODES;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::ScopedJoinHandle;
@@ -18,10 +19,6 @@ use std::thread::ScopedJoinHandle;
 /// Copies handed over and not yet recorded, at most: a run recording
 /// faster than the second thread keeps up waits instead of piling copies.
 const QUEUE: usize = 4;
-
-/// One record: the iteration, the map's nodes and edges, and the two
-/// validation errors.
-pub(crate) type Record = (usize, usize, usize, f64, f64);
 
 /// What the recording thread gives back: the recorder and its records.
 type Done<F> = (F, Vec<Record>);
@@ -53,8 +50,7 @@ impl<'scope, F: FnMut(&Network) -> (f64, f64) + Send> Records<'scope, F> {
             *self = Records::Here { record, out };
         }
         if let Records::Here { record, out } = self {
-            let (err, won) = record(net);
-            out.push((at, net.n_nodes(), net.n_edges(), err, won));
+            out.push(Record::of(at, net, record(net)));
         }
     }
 
@@ -100,8 +96,7 @@ where
         let taking = s.spawn(move || {
             let mut out = Vec::new();
             for (at, net) in from {
-                let (err, won) = record(&net);
-                out.push((at, net.n_nodes(), net.n_edges(), err, won));
+                out.push(Record::of(at, &net, record(&net)));
             }
             (record, out)
         });
@@ -165,7 +160,10 @@ mod tests {
             assert_eq!(here.len(), sizes.len());
             let bits = |r: &[Record]| {
                 r.iter()
-                    .map(|&(a, n, e, x, y)| (a, n, e, x.to_bits(), y.to_bits()))
+                    .map(|r| {
+                        let (x, y) = (r.error.to_bits(), r.winner_error.to_bits());
+                        (r.iteration, r.nodes, r.edges, x, y)
+                    })
                     .collect::<Vec<_>>()
             };
             assert_eq!(bits(&run(true, &sizes)), bits(&here), "{sizes:?}");

@@ -826,10 +826,7 @@ impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
                 Ok(())
             })
         })?;
-        let history = trainer.history_mut();
-        for (done, nodes, edges, err, won) in records {
-            history.record_counts(done, nodes, edges, err, won);
-        }
+        trainer.history_mut().append(records);
         self.done = end;
         Ok(())
     }

@@ -13,7 +13,7 @@ use crate::draw_ahead::with_draws;
 use crate::graph::Network;
 use crate::history_schedule::HistorySchedule;
 use crate::layout::Layout;
-use crate::metrics::{babbling_rows_of, babbling_rows_reading, History};
+use crate::metrics::{babbling_rows_of, babbling_rows_reading, History, Record};
 use crate::progress::{check_finite_every, run_chunked};
 use crate::sampling::{rng, MotorBabbling, Rng};
 use crate::second_core::RECORD_COPY_MAX_NODES;
@@ -433,8 +433,7 @@ impl Run {
         let mut records = Vec::new();
         let record = |done: usize, net: &Network| {
             if let Some(recorder) = recorder.as_mut() {
-                let (err, won) = recorder.record(net);
-                records.push((done, net.n_nodes(), net.n_edges(), err, won));
+                records.push(Record::of(done, net, recorder.record(net)));
             }
         };
         with_draws(mb, rng, t, eta_of, record, |draws| {
@@ -459,9 +458,7 @@ impl Run {
                 Ok(())
             })
         })?;
-        for (done, nodes, edges, err, won) in records {
-            trainer.history.record_counts(done, nodes, edges, err, won);
-        }
+        trainer.history.append(records);
         self.done = end;
         Ok(())
     }

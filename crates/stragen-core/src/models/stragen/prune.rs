@@ -1,6 +1,6 @@
 //! STRAGEN's off-line pruning phase (thesis 6.2.2, docs/thesis-readings.md, reading 9).
 
-use crate::draw_ahead::with_draws;
+use crate::draw_ahead::{no_jobs, with_draws};
 use crate::graph::{BridgeScratch, Network};
 use crate::progress::{run_chunked, Progress};
 use crate::sampling::{MotorBabbling, Rng};
@@ -44,7 +44,6 @@ pub fn prune_offline(
     let mut q = vec![0.0; net.eta().len()];
     let mut won = vec![false; net.n_nodes()];
     let mut used = vec![false; net.n_edges()];
-    let no_jobs = |_: usize, _: &()| {};
     with_draws(mb, rng, iterations, &eta_of, no_jobs, |draws| {
         run_chunked(iterations, offset, grand_total, progress, |_| {
             // None: the drawing thread failed, and its panic is raised once
