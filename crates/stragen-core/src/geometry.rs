@@ -155,6 +155,72 @@ fn toward_on_circle(value: f64, target: f64, rate: f64, lo: f64, period: f64) ->
     wrap_into(value + rate * wrap(target - value, period), lo, period)
 }
 
+/// [`toward_on_circle`] on `N` circles at once: each value's difference
+/// to its target one turn off at most, and each move within its range (a
+/// node's move, but where it crosses a seam), the common case, computed
+/// lane by lane without a branch, the same operations in the same order;
+/// any other case goes column by column.
+#[inline(always)]
+fn toward_on_circles<const N: usize>(
+    value: [f64; N],
+    target: [f64; N],
+    rate: f64,
+    circles: &[Circle; N],
+) -> [f64; N] {
+    #[cfg(target_arch = "x86_64")]
+    if N == 2 {
+        // Two circles (the two-link arm's angles) in one register.
+        let [a, b] = [&circles[0], &circles[1]];
+        let bounds = [
+            [a.period, b.period],
+            [a.half, b.half],
+            [a.lo, b.lo],
+            [a.hi, b.hi],
+        ];
+        let pair = |v: &[f64; N]| [v[0], v[1]];
+        return match crate::column_pairs::toward_on_two_circles(
+            pair(&value),
+            pair(&target),
+            rate,
+            bounds,
+        ) {
+            Some(m) => std::array::from_fn(|j| m[j]),
+            None => toward_on_circles_one_by_one(value, target, rate, circles),
+        };
+    }
+    let mut moved = [0.0; N];
+    let mut common = true;
+    for (j, c) in circles.iter().enumerate() {
+        let d = target[j] - value[j];
+        let turns = f64::from(u8::from(d >= c.half)) - f64::from(u8::from(d < -c.half));
+        let once = d - c.period * turns;
+        let m = value[j] + rate * once;
+        common &= (once >= -c.half) & (once < c.half) & (m >= c.lo) & (m < c.hi);
+        moved[j] = m;
+    }
+    if common {
+        moved
+    } else {
+        toward_on_circles_one_by_one(value, target, rate, circles)
+    }
+}
+
+/// [`toward_on_circles`] outside the common case, apart so that its
+/// general wraps leave the common case's registers alone.
+#[cold]
+#[inline(never)]
+fn toward_on_circles_one_by_one<const N: usize>(
+    value: [f64; N],
+    target: [f64; N],
+    rate: f64,
+    circles: &[Circle; N],
+) -> [f64; N] {
+    std::array::from_fn(|j| {
+        let c = &circles[j];
+        toward_on_circle(value[j], target[j], rate, c.lo, c.period)
+    })
+}
+
 /// `x` shifted by whole periods into `[lo, lo + period)` (`period > 0`).
 #[inline(always)]
 pub fn wrap_into(x: f64, lo: f64, period: f64) -> f64 {
@@ -224,9 +290,21 @@ pub struct Column {
 pub struct ColumnSpace {
     topologies: Vec<Topology>,
     lo: Vec<f64>,
-    /// Each column's period, 0 on a line (the moves' fast lookup).
-    periods: Vec<f64>,
+    /// The periodic columns alone, in order (the moves' fast lookup).
+    circles: Vec<Circle>,
     linear: bool,
+}
+
+/// A periodic column of a [`ColumnSpace`]: its index, circumference and
+/// range `[lo, hi)`, and half its circumference (the bounds
+/// [`toward_on_circle`] computes, computed once).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Circle {
+    col: usize,
+    period: f64,
+    half: f64,
+    lo: f64,
+    hi: f64,
 }
 
 impl ColumnSpace {
@@ -235,7 +313,7 @@ impl ColumnSpace {
         ColumnSpace {
             topologies: vec![Topology::Linear; dim],
             lo: vec![0.0; dim],
-            periods: vec![0.0; dim],
+            circles: Vec::new(),
             linear: true,
         }
     }
@@ -265,14 +343,24 @@ impl ColumnSpace {
             }
         }
         let linear = topologies.iter().all(|t| *t == Topology::Linear);
-        let periods = topologies
+        let circles = topologies
             .iter()
-            .map(|t| t.period().unwrap_or(0.0))
+            .zip(&lo)
+            .enumerate()
+            .filter_map(|(col, (t, &lo))| {
+                t.period().map(|period| Circle {
+                    col,
+                    period,
+                    half: 0.5 * period,
+                    lo,
+                    hi: lo + period,
+                })
+            })
             .collect();
         Ok(ColumnSpace {
             topologies,
             lo,
-            periods,
+            circles,
             linear,
         })
     }
@@ -286,6 +374,12 @@ impl ColumnSpace {
     #[inline(always)]
     pub fn is_linear(&self) -> bool {
         self.linear
+    }
+
+    /// The number of periodic columns.
+    #[inline(always)]
+    pub fn n_circles(&self) -> usize {
+        self.circles.len()
     }
 
     /// The columns' topologies, in order.
@@ -333,16 +427,54 @@ impl ColumnSpace {
     }
 
     /// [`ColumnSpace::move_toward`] with a periodic column: apart, so that
-    /// the linear move stays small where the learners inline it.
+    /// the linear move stays small where the learners inline it. Up to
+    /// four periodic columns take the fixed-size path
+    /// ([`ColumnSpace::move_on_fixed_circles`]), more column by column.
     #[inline(never)]
     fn move_on_circles(&self, w: &mut [f64], x: &[f64], rate: f64) {
-        // Topology::toward column by column, the periods looked up flat.
-        for ((w, &xv), (&p, &lo)) in w.iter_mut().zip(x).zip(self.periods.iter().zip(&self.lo)) {
-            *w = if p > 0.0 {
-                toward_on_circle(*w, xv, rate, lo, p)
-            } else {
-                *w + rate * (xv - *w)
-            };
+        match self.circles.len() {
+            1 => self.move_on_fixed_circles::<1>(w, x, rate),
+            2 => self.move_on_fixed_circles::<2>(w, x, rate),
+            3 => self.move_on_fixed_circles::<3>(w, x, rate),
+            4 => self.move_on_fixed_circles::<4>(w, x, rate),
+            _ => self.move_column_by_column(w, x, rate),
+        }
+    }
+
+    /// `N` periodic columns moved together, every column then moved
+    /// straight (the fixed-size move) and the periodic ones written over:
+    /// the values of [`Topology::toward`] column by column, without a
+    /// branch on each column's topology. That loop was a fifth of a
+    /// default GNG fit on the two-link dataset, whose angles are periodic
+    /// (169 instructions a node's move).
+    #[inline(always)]
+    pub(crate) fn move_on_fixed_circles<const N: usize>(
+        &self,
+        w: &mut [f64],
+        x: &[f64],
+        rate: f64,
+    ) {
+        let (Some(circles), true) = (
+            self.circles.first_chunk::<N>(),
+            w.len() == self.dim() && x.len() == self.dim(),
+        ) else {
+            return self.move_column_by_column(w, x, rate);
+        };
+        let value: [f64; N] = std::array::from_fn(|j| w[circles[j].col]);
+        let target: [f64; N] = std::array::from_fn(|j| x[circles[j].col]);
+        let moved = toward_on_circles(value, target, rate, circles);
+        move_linear(w, x, rate);
+        for (c, m) in circles.iter().zip(moved) {
+            w[c.col] = m;
+        }
+    }
+
+    /// [`ColumnSpace::move_toward`] column by column ([`Topology::toward`]).
+    fn move_column_by_column(&self, w: &mut [f64], x: &[f64], rate: f64) {
+        for (c, (w, &xv)) in w.iter_mut().zip(x).enumerate() {
+            if let (Some(t), Some(&lo)) = (self.topologies.get(c), self.lo.get(c)) {
+                *w = t.toward(*w, xv, rate, lo);
+            }
         }
     }
 
@@ -367,9 +499,7 @@ pub(crate) fn move_linear(w: &mut [f64], x: &[f64], rate: f64) {
     #[inline(always)]
     fn fixed<const D: usize>(w: &mut [f64], x: &[f64], rate: f64) {
         if let (Some(w), Some(x)) = (w.first_chunk_mut::<D>(), x.first_chunk::<D>()) {
-            for (w, &xv) in w.iter_mut().zip(x) {
-                *w += rate * (xv - *w);
-            }
+            crate::column_pairs::move_linear(w, x, rate);
         }
     }
     match w.len().min(x.len()) {
@@ -636,11 +766,13 @@ mod tests {
     }
 
     /// With a periodic column, a move of any length is each column's
-    /// `Topology::toward`, bit for bit, across the seam too.
+    /// `Topology::toward`, bit for bit: within a range, across the seam
+    /// and out of a range, with 1 to 10 periodic columns (the fixed-size
+    /// path's one to four, and past them).
     #[test]
     fn moves_on_circles_of_every_length_are_each_columns_toward() {
         use std::f64::consts::PI;
-        for dim in 1..12 {
+        for dim in 1..16 {
             let topologies: Vec<Topology> = (0..dim)
                 .map(|k| match k % 3 {
                     0 => Topology::Linear,
@@ -648,19 +780,37 @@ mod tests {
                     _ => Topology::periodic(1.5).unwrap(),
                 })
                 .collect();
+            let span = |k: usize| topologies[k].period().unwrap_or(1.0);
             let lo: Vec<f64> = (0..dim).map(|k| -0.4 * k as f64).collect();
             let space = ColumnSpace::new(topologies.clone(), lo.clone()).unwrap();
-            for rate in [0.1, 0.5, 0.9] {
-                // Values near the ends of their ranges, targets across the
-                // seam.
-                let mut w: Vec<f64> = (0..dim).map(|k| lo[k] + 0.05 * (k + 1) as f64).collect();
-                let x: Vec<f64> = (0..dim).map(|k| lo[k] + 1.45 - 0.01 * k as f64).collect();
-                let want: Vec<u64> = (0..dim)
-                    .map(|k| topologies[k].toward(w[k], x[k], rate, lo[k]).to_bits())
-                    .collect();
-                space.move_toward(&mut w, &x, rate);
-                let got: Vec<u64> = w.iter().map(|v| v.to_bits()).collect();
-                assert_eq!(got, want, "{dim} columns, rate {rate}");
+            // (value, target) a column: near the ends of the range, a
+            // short arc; near its start, a target near its end (the move
+            // crosses the seam backwards); one column out of its range.
+            let cases: [&dyn Fn(usize) -> (f64, f64); 3] = [
+                &|k| {
+                    (
+                        lo[k] + 0.05 * (k + 1) as f64,
+                        lo[k] + 1.45 - 0.01 * k as f64,
+                    )
+                },
+                &|k| (lo[k] + 0.01, lo[k] + span(k) - 0.2),
+                &|k| match k {
+                    1 => (lo[k] + 1.9 * span(k), lo[k] + 0.1 * span(k)),
+                    _ => (lo[k] + 0.3, lo[k] + 0.6),
+                },
+            ];
+            for (case, at) in cases.iter().enumerate() {
+                // A rate past 1 as well, where a move out of a range may
+                // land in it.
+                for rate in [0.1, 0.5, 0.9, 1.5] {
+                    let (mut w, x): (Vec<f64>, Vec<f64>) = (0..dim).map(at).unzip();
+                    let want: Vec<u64> = (0..dim)
+                        .map(|k| topologies[k].toward(w[k], x[k], rate, lo[k]).to_bits())
+                        .collect();
+                    space.move_toward(&mut w, &x, rate);
+                    let got: Vec<u64> = w.iter().map(|v| v.to_bits()).collect();
+                    assert_eq!(got, want, "{dim} columns, case {case}, rate {rate}");
+                }
             }
         }
     }

@@ -17,6 +17,12 @@ use std::collections::VecDeque;
 /// Marks a node that was not created at a data sample (interpolated nodes).
 pub const NO_ORIGIN: u32 = u32::MAX;
 
+/// [`Network::move_each_fixed`]'s `CIRCLES` on a linear space.
+const LINEAR: usize = 0;
+/// [`Network::move_each_fixed`]'s `CIRCLES` on a space whose moves go
+/// through [`ColumnSpace::move_toward`] (any number of periodic columns).
+const ANY_CIRCLES: usize = usize::MAX;
+
 /// The map size from which [`Network::prefetch_neighbours`] asks for
 /// anything: below it the network stays in a core's caches (a 2-D GNG map
 /// takes about 300 bytes a node, so 4096 nodes fill a core's 1 MiB L2).
@@ -388,7 +394,7 @@ impl Network {
     #[inline(always)]
     fn move_each(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
         if self.space.is_linear() {
-            self.move_each_fixed::<true>(ids, x, rate);
+            self.move_each_fixed::<LINEAR>(ids, x, rate);
         } else {
             self.move_each_on_circles(ids, x, rate);
         }
@@ -400,36 +406,42 @@ impl Network {
     /// linear path stays small where the learners inline it. A node at a
     /// time, the two-link dataset's periodic angles made GNG's 40 000-signal
     /// fit 10.5 ms against 7.5 for the same rows as a plain array; this
-    /// way, 9.5.
+    /// way, 9.5. One or two periodic columns are moved in the loop itself
+    /// ([`ColumnSpace::move_on_fixed_circles`]), without a call a node.
     #[inline(never)]
     fn move_each_on_circles(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
-        self.move_each_fixed::<false>(ids, x, rate);
+        match self.space.n_circles() {
+            1 => self.move_each_fixed::<1>(ids, x, rate),
+            2 => self.move_each_fixed::<2>(ids, x, rate),
+            _ => self.move_each_fixed::<ANY_CIRCLES>(ids, x, rate),
+        }
     }
 
     /// The fixed-size path for 1 to 4 eta columns, the per-node path past
-    /// them. `LINEAR`: every column is linear.
+    /// them. `CIRCLES`: the space's number of periodic columns, or
+    /// [`ANY_CIRCLES`] ([`LINEAR`]: none).
     #[inline(always)]
-    fn move_each_fixed<const LINEAR: bool>(
+    fn move_each_fixed<const CIRCLES: usize>(
         &mut self,
         ids: impl Iterator<Item = u32>,
         x: &[f64],
         rate: f64,
     ) {
         match self.eta.len() {
-            1 => self.move_all_fixed::<1, LINEAR>(ids, x, rate),
-            2 => self.move_all_fixed::<2, LINEAR>(ids, x, rate),
-            3 => self.move_all_fixed::<3, LINEAR>(ids, x, rate),
-            4 => self.move_all_fixed::<4, LINEAR>(ids, x, rate),
+            1 => self.move_all_fixed::<1, CIRCLES>(ids, x, rate),
+            2 => self.move_all_fixed::<2, CIRCLES>(ids, x, rate),
+            3 => self.move_all_fixed::<3, CIRCLES>(ids, x, rate),
+            4 => self.move_all_fixed::<4, CIRCLES>(ids, x, rate),
             _ => ids.for_each(|i| self.move_one(i as usize, x, rate)),
         }
     }
 
     /// The eta columns are read once for the list and each node's weights
     /// sliced once: calling [`Network::sync_fixed`] a node instead cost
-    /// 3 M of a 40k GNG fit's 72 M instructions. `LINEAR`: every column is
-    /// linear (else the space's topology moves each column).
+    /// 3 M of a 40k GNG fit's 72 M instructions. `CIRCLES`: as
+    /// [`Network::move_each_fixed`].
     #[inline(always)]
-    fn move_all_fixed<const K: usize, const LINEAR: bool>(
+    fn move_all_fixed<const K: usize, const CIRCLES: usize>(
         &mut self,
         ids: impl Iterator<Item = u32>,
         x: &[f64],
@@ -440,10 +452,11 @@ impl Network {
         for i in ids {
             let i = i as usize;
             let w = &mut self.weights[i * dim..(i + 1) * dim];
-            if LINEAR {
-                crate::geometry::move_linear(w, x, rate);
-            } else {
-                self.space.move_toward(w, x, rate);
+            match CIRCLES {
+                LINEAR => crate::geometry::move_linear(w, x, rate),
+                1 => self.space.move_on_fixed_circles::<1>(w, x, rate),
+                2 => self.space.move_on_fixed_circles::<2>(w, x, rate),
+                _ => self.space.move_toward(w, x, rate),
             }
             let p: [f64; K] = std::array::from_fn(|j| w[eta[j]]);
             self.moves[i] = self.moves[i].saturating_add(1);
@@ -884,23 +897,16 @@ mod tests {
                 .map(|_| crate::sampling::unit(r) * 4.0 - 2.0)
                 .collect()
         };
-        for (k, periodic) in [
-            (1, false),
-            (2, false),
-            (3, false),
-            (4, false),
-            (5, false),
-            (1, true),
-            (2, true),
-            (3, true),
-            (4, true),
-            (5, true),
-        ] {
+        // 1 to 5 eta columns, on a space with 0 to 3 periodic columns (the
+        // moves' paths for a line, one circle, two, and more).
+        for (k, circles) in (1..=5).flat_map(|k| (0..=3).map(move |c| (k, c))) {
             let eta: Vec<usize> = (0..k).map(|j| (2 * j + 1) % 6).collect();
             let mut one = Network::new(6, eta);
-            if periodic {
+            if circles > 0 {
                 let mut t = vec![Topology::Linear; 6];
-                t[1] = Topology::periodic(1.5).unwrap();
+                for &c in &[1, 4, 0][..circles] {
+                    t[c] = Topology::periodic(1.5).unwrap();
+                }
                 one = one.with_space(ColumnSpace::new(t, vec![-2.0; 6]).unwrap());
             }
             for _ in 0..40 {
@@ -939,7 +945,7 @@ mod tests {
                     .map(|v| v.to_bits())
                     .collect::<Vec<_>>()
             };
-            assert_eq!(bits(&one), bits(&all), "k {k}, periodic {periodic}");
+            assert_eq!(bits(&one), bits(&all), "k {k}, {circles} periodic");
             assert!((0..40).all(|i| one.moves(i) == all.moves(i)), "k {k}");
             for _ in 0..50 {
                 let q: Vec<f64> = (0..k)

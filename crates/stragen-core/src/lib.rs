@@ -64,6 +64,7 @@
 
 pub mod adjacency;
 pub(crate) mod candidate_scan;
+pub(crate) mod column_pairs;
 pub(crate) mod draw_ahead;
 pub mod error;
 pub mod filter;
