@@ -270,6 +270,55 @@ impl Network {
             .sqrt()
     }
 
+    /// [`Network::eta_dist`] from node `i` to each of its neighbours, in
+    /// its list's order, into `out` (cleared first): the same values, by
+    /// fixed-size arrays for 1 to 4 Euclidean eta columns (STRAGEN's
+    /// on-line pruning measures a winner's edges every step, and the
+    /// loops of run-time length were most of its cost).
+    pub fn neighbour_eta_dists(&self, i: usize, out: &mut Vec<f64>) {
+        out.clear();
+        match (self.index.metric(), self.eta.len()) {
+            (None, 1) => self.neighbour_dists_fixed::<1>(i, out),
+            (None, 2) => self.neighbour_dists_fixed::<2>(i, out),
+            (None, 3) => self.neighbour_dists_fixed::<3>(i, out),
+            (None, 4) => self.neighbour_dists_fixed::<4>(i, out),
+            _ => self.neighbour_dists_any(i, out),
+        }
+    }
+
+    /// [`Network::neighbour_eta_dists`] on any metric and eta columns.
+    fn neighbour_dists_any(&self, i: usize, out: &mut Vec<f64>) {
+        out.extend(
+            self.adj
+                .list(i)
+                .iter()
+                .map(|&(n, _)| self.eta_dist(i, n as usize)),
+        );
+    }
+
+    /// [`Network::neighbour_eta_dists`] over `K` Euclidean eta columns:
+    /// [`crate::geometry::sq_dist`]'s sum, term for term.
+    #[inline(always)]
+    fn neighbour_dists_fixed<const K: usize>(&self, i: usize, out: &mut Vec<f64>) {
+        // Every node's eta point has the index's K values.
+        let at = |j: usize| self.eta_point(j).first_chunk::<K>().copied();
+        let Some(p) = at(i) else {
+            return self.neighbour_dists_any(i, out);
+        };
+        for &(n, _) in self.adj.list(i) {
+            let Some(q) = at(n as usize) else {
+                out.clear();
+                return self.neighbour_dists_any(i, out);
+            };
+            let mut s = 0.0;
+            for (x, y) in p.iter().zip(&q) {
+                let d = x - y;
+                s += d * d;
+            }
+            out.push(s.sqrt());
+        }
+    }
+
     /// Squared distance from node `i` to a point given on the eta columns,
     /// under the search's metric.
     #[inline]
@@ -888,6 +937,48 @@ mod tests {
     /// weights, move counts and search answers, on 1 to 5 eta columns of
     /// 6-column nodes (1 to 4 take the fixed-size path), repeated ids
     /// included, and on a periodic column (one by one).
+    /// A node's neighbour distances are `eta_dist` each, bit for bit, in
+    /// the list's order: over 1 to 5 eta columns (the fixed-size path and
+    /// past it), Euclidean or with a periodic column.
+    #[test]
+    fn neighbour_distances_are_each_edges_eta_dist() {
+        let mut r = crate::sampling::rng(5);
+        for (k, periodic) in (1..=5).flat_map(|k| [(k, false), (k, true)]) {
+            let eta: Vec<usize> = (0..k).collect();
+            let mut net = Network::new(6, eta);
+            if periodic {
+                let mut t = vec![crate::geometry::Topology::Linear; 6];
+                t[0] = crate::geometry::Topology::periodic(1.5).unwrap();
+                net = net.with_space(ColumnSpace::new(t, vec![-0.75; 6]).unwrap());
+            }
+            for _ in 0..30 {
+                let w: Vec<f64> = (0..6)
+                    .map(|_| crate::sampling::unit(&mut r) * 1.5 - 0.75)
+                    .collect();
+                net.add_node(&w, None);
+            }
+            for _ in 0..90 {
+                let (a, b) = (
+                    crate::sampling::below(&mut r, 30),
+                    crate::sampling::below(&mut r, 30),
+                );
+                if a != b {
+                    net.connect(a, b);
+                }
+            }
+            let mut got = Vec::new();
+            for i in 0..30 {
+                net.neighbour_eta_dists(i, &mut got);
+                let want: Vec<u64> = net
+                    .neighbors(i)
+                    .map(|n| net.eta_dist(i, n).to_bits())
+                    .collect();
+                let got_bits: Vec<u64> = got.iter().map(|d| d.to_bits()).collect();
+                assert_eq!(got_bits, want, "k {k}, periodic {periodic}, node {i}");
+            }
+        }
+    }
+
     #[test]
     fn moving_a_node_list_is_moving_each_node() {
         use crate::geometry::Topology;

@@ -603,10 +603,7 @@ impl Trainer {
         if k <= 2 {
             return;
         }
-        self.lengths.clear();
-        for &(n, _) in net.adjacency(s1) {
-            self.lengths.push(net.eta_dist(s1, n as usize));
-        }
+        net.neighbour_eta_dists(s1, &mut self.lengths);
         let mean = self.lengths.iter().sum::<f64>() / k as f64;
         let var = self.lengths.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (k - 1) as f64;
         let chi = mean + self.params.omega * var.sqrt();
