@@ -253,16 +253,27 @@ impl MotorBabbling {
         row
     }
 
-    /// Swaps pool entries `a` and `b` with their coordinates.
+    /// Swaps pool entries `a` and `b` with their coordinates (a draw
+    /// takes its row out of the pass this way), as rows of a fixed size
+    /// for 1 to 4 columns.
+    #[inline]
     fn swap(&mut self, a: usize, b: usize) {
-        if a != b {
-            let k = self.k;
-            self.pool.swap(a, b);
-            if self.in_place {
-                return;
-            }
-            for j in 0..k {
-                self.pool_eta.swap(a * k + j, b * k + j);
+        if a == b {
+            return;
+        }
+        self.pool.swap(a, b);
+        if self.in_place {
+            return;
+        }
+        match self.k {
+            1 => self.pool_eta.swap(a, b),
+            2 => self.pool_eta.as_chunks_mut::<2>().0.swap(a, b),
+            3 => self.pool_eta.as_chunks_mut::<3>().0.swap(a, b),
+            4 => self.pool_eta.as_chunks_mut::<4>().0.swap(a, b),
+            k => {
+                for j in 0..k {
+                    self.pool_eta.swap(a * k + j, b * k + j);
+                }
             }
         }
     }
@@ -335,8 +346,23 @@ impl MotorBabbling {
     }
 
     /// Puts every row back at its own position (a pass is over): the pool
-    /// of a new pass, as at the start.
+    /// of a new pass, as at the start. Up to [`SCATTER_MAX_ROWS`] held rows
+    /// are written to their places in a new copy of the columns, larger
+    /// pools swapped cycle by cycle in place (no second copy).
     fn restore_row_order(&mut self) {
+        if !self.in_place && self.n <= SCATTER_MAX_ROWS {
+            let k = self.k;
+            let mut eta = vec![0.0; self.pool_eta.len()];
+            for (from, &row) in self.pool_eta.chunks_exact(k.max(1)).zip(&self.pool) {
+                let at = row as usize * k;
+                eta[at..at + k].copy_from_slice(from);
+            }
+            self.pool_eta = eta;
+            for (i, row) in self.pool.iter_mut().enumerate() {
+                *row = i as u32;
+            }
+            return;
+        }
         for i in 0..self.pool.len() {
             while self.pool[i] as usize != i {
                 let j = self.pool[i] as usize;
@@ -400,6 +426,11 @@ impl MotorBabbling {
         best.pos
     }
 }
+
+/// The most held rows a pass's end puts back in order through a second
+/// copy of their columns (16 MiB at two columns): faster than swapping
+/// cycle by cycle, where the copy is small beside the data.
+const SCATTER_MAX_ROWS: usize = 1 << 20;
 
 /// Where a [`MotorBabbling`] stood ([`MotorBabbling::mark`]).
 #[derive(Debug, Clone)]
