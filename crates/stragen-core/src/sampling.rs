@@ -78,8 +78,8 @@ impl RandomOrder {
 /// sample is swapped to the end of the unpresented ones (the order
 /// swap-remove leaves). The presented ones stay behind them, so when a pass
 /// ends the pool is put back in row order from its own entries: the data's
-/// eta columns are held once (for a moment twice, up to
-/// [`SCATTER_MAX_ROWS`] rows). Rows streamed in later
+/// eta columns are held once (for a moment twice, up to 2^20 rows).
+/// Rows streamed in later
 /// ([`MotorBabbling::add_rows`]) join the pool of the current pass at the
 /// end of its unpresented rows: nothing else indexes the pool, so nothing
 /// needs rebuilding.
