@@ -454,8 +454,9 @@ impl ColumnSpace {
         x: &[f64],
         rate: f64,
     ) {
-        let (Some(circles), true) = (
-            self.circles.first_chunk::<N>(),
+        // Exactly N periodic columns, and whole rows.
+        let (Ok(circles), true) = (
+            <&[Circle; N]>::try_from(self.circles.as_slice()),
             w.len() == self.dim() && x.len() == self.dim(),
         ) else {
             return self.move_column_by_column(w, x, rate);
@@ -813,6 +814,27 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The fixed-size path asked for fewer periodic columns than the space
+    /// has still moves every column by its own topology.
+    #[test]
+    fn a_fixed_circle_count_other_than_the_spaces_moves_column_by_column() {
+        let circle = Topology::periodic(1.5).unwrap();
+        let topologies = vec![circle, Topology::Linear, circle, circle];
+        let lo = vec![-0.75; 4];
+        let space = ColumnSpace::new(topologies.clone(), lo.clone()).unwrap();
+        let x = [0.7, 0.3, 0.7, -0.7];
+        let start = [-0.7, 0.1, 0.6, 0.7];
+        let want: Vec<u64> = (0..4)
+            .map(|k| topologies[k].toward(start[k], x[k], 0.5, lo[k]).to_bits())
+            .collect();
+        let bits = |w: [f64; 4]| w.map(f64::to_bits).to_vec();
+        let (mut one, mut two) = (start, start);
+        space.move_on_fixed_circles::<1>(&mut one, &x, 0.5);
+        space.move_on_fixed_circles::<2>(&mut two, &x, 0.5);
+        assert_eq!(bits(one), want);
+        assert_eq!(bits(two), want);
     }
 
     #[test]
