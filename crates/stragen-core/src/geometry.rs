@@ -307,6 +307,35 @@ struct Circle {
     hi: f64,
 }
 
+/// A space's `N` periodic columns, copied out of it for a run of moves
+/// ([`ColumnSpace::fixed_circles`]): a loop over a winner's neighbours
+/// reads them from registers, where the space's own list was read again
+/// on every node (the stores of each move might, for all the compiler
+/// knew, have changed it).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FixedCircles<const N: usize> {
+    circles: [Circle; N],
+    dim: usize,
+}
+
+impl<const N: usize> FixedCircles<N> {
+    /// [`ColumnSpace::move_toward`] on a whole row `w` towards the row
+    /// `x` the circles were taken for: the `N` periodic columns moved
+    /// together, every column then moved straight (the fixed-size move) and
+    /// the periodic ones written over.
+    #[inline(always)]
+    pub(crate) fn move_row(&self, w: &mut [f64], x: &[f64], rate: f64) {
+        debug_assert!(w.len() == self.dim && x.len() == self.dim);
+        let value: [f64; N] = std::array::from_fn(|j| w[self.circles[j].col]);
+        let target: [f64; N] = std::array::from_fn(|j| x[self.circles[j].col]);
+        let moved = toward_on_circles(value, target, rate, &self.circles);
+        move_linear(w, x, rate);
+        for (c, m) in self.circles.iter().zip(moved) {
+            w[c.col] = m;
+        }
+    }
+}
+
 impl ColumnSpace {
     /// `dim` linear columns.
     pub fn linear(dim: usize) -> ColumnSpace {
@@ -441,12 +470,12 @@ impl ColumnSpace {
         }
     }
 
-    /// `N` periodic columns moved together, every column then moved
-    /// straight (the fixed-size move) and the periodic ones written over:
-    /// the values of [`Topology::toward`] column by column, without a
-    /// branch on each column's topology. That loop was a fifth of a
-    /// default GNG fit on the two-link dataset, whose angles are periodic
-    /// (169 instructions a node's move).
+    /// [`FixedCircles::move_row`] where the space has exactly `N` periodic
+    /// columns and `w` and `x` are whole rows, else column by column: the
+    /// values of [`Topology::toward`] column by column either way, the
+    /// first without a branch on each column's topology. That loop was a
+    /// fifth of a default GNG fit on the two-link dataset, whose angles are
+    /// periodic (169 instructions a node's move).
     #[inline(always)]
     pub(crate) fn move_on_fixed_circles<const N: usize>(
         &self,
@@ -454,20 +483,21 @@ impl ColumnSpace {
         x: &[f64],
         rate: f64,
     ) {
-        // Exactly N periodic columns, and whole rows.
-        let (Ok(circles), true) = (
-            <&[Circle; N]>::try_from(self.circles.as_slice()),
-            w.len() == self.dim() && x.len() == self.dim(),
-        ) else {
-            return self.move_column_by_column(w, x, rate);
-        };
-        let value: [f64; N] = std::array::from_fn(|j| w[circles[j].col]);
-        let target: [f64; N] = std::array::from_fn(|j| x[circles[j].col]);
-        let moved = toward_on_circles(value, target, rate, circles);
-        move_linear(w, x, rate);
-        for (c, m) in circles.iter().zip(moved) {
-            w[c.col] = m;
+        match self.fixed_circles::<N>(x) {
+            Some(circles) if w.len() == self.dim() => circles.move_row(w, x, rate),
+            _ => self.move_column_by_column(w, x, rate),
         }
+    }
+
+    /// The space's periodic columns copied out for moves towards `x`:
+    /// `None` unless the space has exactly `N` and `x` is a whole row.
+    #[inline(always)]
+    pub(crate) fn fixed_circles<const N: usize>(&self, x: &[f64]) -> Option<FixedCircles<N>> {
+        let circles = <[Circle; N]>::try_from(self.circles.as_slice()).ok()?;
+        (x.len() == self.dim()).then_some(FixedCircles {
+            circles,
+            dim: self.dim(),
+        })
     }
 
     /// [`ColumnSpace::move_toward`] column by column ([`Topology::toward`]).

@@ -456,7 +456,7 @@ impl Network {
     /// time, the two-link dataset's periodic angles made GNG's 40 000-signal
     /// fit 10.5 ms against 7.5 for the same rows as a plain array; this
     /// way, 9.5. One or two periodic columns are moved in the loop itself
-    /// ([`ColumnSpace::move_on_fixed_circles`]), without a call a node.
+    /// ([`crate::geometry::FixedCircles::move_row`]), without a call a node.
     #[inline(never)]
     fn move_each_on_circles(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
         match self.space.n_circles() {
@@ -488,7 +488,8 @@ impl Network {
     /// The eta columns are read once for the list and each node's weights
     /// sliced once: calling [`Network::sync_fixed`] a node instead cost
     /// 3 M of a 40k GNG fit's 72 M instructions. `CIRCLES`: as
-    /// [`Network::move_each_fixed`].
+    /// [`Network::move_each_fixed`]; one or two periodic columns are copied
+    /// out of the space once for the list ([`ColumnSpace::fixed_circles`]).
     #[inline(always)]
     fn move_all_fixed<const K: usize, const CIRCLES: usize>(
         &mut self,
@@ -496,20 +497,34 @@ impl Network {
         x: &[f64],
         rate: f64,
     ) {
-        let dim = self.dim;
-        let eta: [usize; K] = std::array::from_fn(|j| self.eta[j]);
-        for i in ids {
-            let i = i as usize;
-            let w = &mut self.weights[i * dim..(i + 1) * dim];
-            match CIRCLES {
-                LINEAR => crate::geometry::move_linear(w, x, rate),
-                1 => self.space.move_on_fixed_circles::<1>(w, x, rate),
-                2 => self.space.move_on_fixed_circles::<2>(w, x, rate),
-                _ => self.space.move_toward(w, x, rate),
-            }
-            let p: [f64; K] = std::array::from_fn(|j| w[eta[j]]);
-            self.moves[i] = self.moves[i].saturating_add(1);
-            self.index.set_fixed(i, p);
+        let Network {
+            dim,
+            eta,
+            weights,
+            moves: counts,
+            index,
+            space,
+            ..
+        } = self;
+        let rows = MovedRows::<K> {
+            dim: *dim,
+            eta: std::array::from_fn(|j| eta[j]),
+            weights,
+            moves: counts,
+            index,
+        };
+        let any = |w: &mut [f64]| space.move_toward(w, x, rate);
+        match CIRCLES {
+            LINEAR => rows.move_each(ids, |w| crate::geometry::move_linear(w, x, rate)),
+            1 => match space.fixed_circles::<1>(x) {
+                Some(c) => rows.move_each(ids, |w| c.move_row(w, x, rate)),
+                None => rows.move_each(ids, any),
+            },
+            2 => match space.fixed_circles::<2>(x) {
+                Some(c) => rows.move_each(ids, |w| c.move_row(w, x, rate)),
+                None => rows.move_each(ids, any),
+            },
+            _ => rows.move_each(ids, any),
         }
     }
 
@@ -913,6 +928,34 @@ impl BridgeScratch {
         if self.generation == 0 {
             self.mark.fill((0, 0));
             self.generation = 1;
+        }
+    }
+}
+
+/// The parts of a [`Network`] a list of moves writes, borrowed apart
+/// from its space ([`Network::move_all_fixed`]), so that what a move
+/// reads of the space can stay in registers for the whole list.
+struct MovedRows<'a, const K: usize> {
+    dim: usize,
+    eta: [usize; K],
+    weights: &'a mut [f64],
+    moves: &'a mut [u32],
+    index: &'a mut Index,
+}
+
+impl<const K: usize> MovedRows<'_, K> {
+    /// Moves the row of each node of `ids` by `move_row`, counts the move
+    /// and hands the node's eta coordinates to the index.
+    #[inline(always)]
+    fn move_each(self, ids: impl Iterator<Item = u32>, mut move_row: impl FnMut(&mut [f64])) {
+        let dim = self.dim;
+        for i in ids {
+            let i = i as usize;
+            let w = &mut self.weights[i * dim..(i + 1) * dim];
+            move_row(w);
+            let p: [f64; K] = std::array::from_fn(|j| w[self.eta[j]]);
+            self.moves[i] = self.moves[i].saturating_add(1);
+            self.index.set_fixed(i, p);
         }
     }
 }

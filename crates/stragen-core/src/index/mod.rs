@@ -978,15 +978,22 @@ impl Index {
         if let Some(s) = &mut self.scan {
             s.set_fixed(id, p);
         } else if self.grid.is_some() || self.tree.is_some() {
-            self.follow_move_fixed(id, p);
+            self.follow_move_fixed::<K>(id);
         }
     }
 
-    /// [`Index::follow_move`] for a point of `K` columns: the grid's cell
-    /// found and the copy written without loops of run-time length (on a
-    /// map past the scan they were half of a move's instructions).
+    /// [`Index::follow_move`] for a point of `K` columns, read back from
+    /// the copy just written: the grid's cell found and the copy written
+    /// without loops of run-time length (on a map past the scan they were
+    /// half of a move's instructions). Reading the point here rather than
+    /// taking it keeps the caller's point out of memory: handed over, it
+    /// was stored for this call, and the hot copy above read it back from
+    /// that store in one wide load, which a store cannot forward.
     #[inline(never)]
-    fn follow_move_fixed<const K: usize>(&mut self, id: usize, p: [f64; K]) {
+    fn follow_move_fixed<const K: usize>(&mut self, id: usize) {
+        let p: [f64; K] = self.coords[id * K..(id + 1) * K]
+            .try_into()
+            .expect("K coordinates");
         match &mut self.grid {
             Some(g) if self.tree.is_none() => g.update_fixed(id, &p),
             _ => self.follow_move(id, &p),
