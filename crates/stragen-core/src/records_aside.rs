@@ -8,29 +8,51 @@
 //! handed, through the same caches: the same numbers as one by one. A map
 //! too large to copy cheaply is recorded on the training thread, once the
 //! records handed before it are done; from then on the run records there.
+//!
+//! The run's last record is what the run waits for. When the second
+//! thread has taken every record handed to it, the training takes the
+//! recorder back and records the last one itself, with no copy, while that
+//! thread wakes to end: handed over, the last record waited for the
+//! sleeping thread to wake (some 60 microseconds on a virtual machine) and
+//! then to end.
 
 use crate::error::Result;
 use crate::graph::Network;
 use crate::metrics::Record;
 use crate::second_core::RECORD_COPY_MAX_NODES;
 use std::sync::mpsc::{sync_channel, SyncSender};
+use std::sync::Mutex;
 use std::thread::ScopedJoinHandle;
 
 /// Copies handed over and not yet recorded, at most: a run recording
 /// faster than the second thread keeps up waits instead of piling copies.
 const QUEUE: usize = 4;
 
-/// What the recording thread gives back: the recorder and its records.
-type Done<F> = (F, Vec<Record>);
+/// What the recording thread holds while it records, and leaves where the
+/// training can take it back: the recorder, its records, and how many of
+/// the copies handed over it has recorded.
+pub(crate) struct Desk<F> {
+    record: Option<F>,
+    out: Vec<Record>,
+    done: usize,
+}
 
 /// Where the records of a run are taken.
 pub(crate) enum Records<'scope, F: Send> {
-    /// On the training thread, by `record`.
-    Here { record: F, out: Vec<Record> },
-    /// On a second thread, from copies sent down the channel.
+    /// On the training thread, by `record`; `leaving`, the second thread
+    /// the recorder was taken back from, joined at the end.
+    Here {
+        record: F,
+        out: Vec<Record>,
+        leaving: Option<ScopedJoinHandle<'scope, ()>>,
+    },
+    /// On a second thread, from copies sent down the channel; `sent`
+    /// copies so far.
     Aside {
         to: SyncSender<(usize, Network)>,
-        taking: ScopedJoinHandle<'scope, Done<F>>,
+        taking: ScopedJoinHandle<'scope, ()>,
+        desk: &'scope Mutex<Desk<F>>,
+        sent: usize,
     },
     /// A moment's placeholder while one becomes the other.
     Moving,
@@ -39,41 +61,117 @@ pub(crate) enum Records<'scope, F: Send> {
 impl<'scope, F: FnMut(&Network) -> (f64, f64) + Send> Records<'scope, F> {
     /// Records `net` at iteration `at`.
     pub(crate) fn take(&mut self, at: usize, net: &Network) {
-        if let Records::Aside { to, .. } = self {
+        if let Records::Aside { to, sent, .. } = self {
             if net.n_nodes() <= RECORD_COPY_MAX_NODES {
                 // A send fails only once the recording thread has ended,
                 // by a panic, which `take_back` raises as it joins it.
                 let _ = to.send((at, net.clone()));
+                *sent += 1;
                 return;
             }
-            let (record, out) = self.take_back();
-            *self = Records::Here { record, out };
+            *self = self.take_back();
         }
-        if let Records::Here { record, out } = self {
+        self.record_here(at, net);
+    }
+
+    /// Records `net` at iteration `at`, the run's last record: on this
+    /// thread if the second one has recorded every copy handed to it.
+    pub(crate) fn take_last(&mut self, at: usize, net: &Network) {
+        if let Records::Aside { desk, sent, .. } = self {
+            // A poisoned desk (a panic while recording) is left to
+            // `take_back`, which raises the panic.
+            let idle = desk.lock().is_ok_and(|d| d.done == *sent);
+            if !idle {
+                return self.take(at, net);
+            }
+            let Records::Aside {
+                to, taking, desk, ..
+            } = std::mem::replace(self, Records::Moving)
+            else {
+                unreachable!("matched above")
+            };
+            // Nothing is queued, so the thread never looks at the desk
+            // again: it ends once it wakes to the closed channel.
+            drop(to);
+            let (record, out) = desk_contents(desk);
+            *self = Records::Here {
+                record,
+                out,
+                leaving: Some(taking),
+            };
+        }
+        self.record_here(at, net);
+    }
+
+    fn record_here(&mut self, at: usize, net: &Network) {
+        if let Records::Here { record, out, .. } = self {
             out.push(Record::of(at, net, record(net)));
         }
     }
 
-    /// The recorder and the records so far; the second thread, if any, is
-    /// ended and joined.
-    fn take_back(&mut self) -> Done<F> {
+    /// The run recording on this thread from now on, every record so far
+    /// taken: the second thread, if any, ended and joined.
+    fn take_back(&mut self) -> Records<'scope, F> {
         match std::mem::replace(self, Records::Moving) {
-            Records::Here { record, out } => (record, out),
-            Records::Aside { to, taking } => {
+            Records::Here {
+                record,
+                out,
+                leaving,
+            } => {
+                if let Some(thread) = leaving {
+                    join(thread);
+                }
+                Records::Here {
+                    record,
+                    out,
+                    leaving: None,
+                }
+            }
+            Records::Aside {
+                to, taking, desk, ..
+            } => {
                 drop(to);
-                taking
-                    .join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+                join(taking);
+                let (record, out) = desk_contents(desk);
+                Records::Here {
+                    record,
+                    out,
+                    leaving: None,
+                }
             }
             Records::Moving => unreachable!("records are never left moving"),
         }
     }
+
+    /// Every record, in order; the second thread, if any, joined.
+    fn into_records(mut self) -> Vec<Record> {
+        match self.take_back() {
+            Records::Here { out, .. } => out,
+            _ => unreachable!("taken back"),
+        }
+    }
 }
 
-/// Runs `train`, which hands its records to [`Records::take`]; returns what
-/// `train` returns and every record, in order. `record` takes one record;
-/// on a run of `t` iterations that may use a second thread
-/// (`second_core::allowed`) it runs there.
+/// Joins the recording thread, raising its panic if it had one.
+fn join(thread: ScopedJoinHandle<'_, ()>) {
+    thread
+        .join()
+        .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+}
+
+/// The recorder and the records on the desk, once the recording thread
+/// is done with it (ended, or idle with nothing queued).
+fn desk_contents<F>(desk: &Mutex<Desk<F>>) -> (F, Vec<Record>) {
+    // Poisoned only by a panic while recording, raised by the join before.
+    let mut d = desk.lock().unwrap_or_else(|p| p.into_inner());
+    let record = d.record.take().expect("the recorder is on the desk");
+    (record, std::mem::take(&mut d.out))
+}
+
+/// Runs `train`, which hands its records to [`Records::take`] (the last to
+/// [`Records::take_last`]); returns what `train` returns and every record,
+/// in order. `record` takes one record; on a run of `t` iterations that
+/// may use a second thread (`second_core::allowed`) it runs there.
 pub(crate) fn with_records<F, R>(
     t: usize,
     record: F,
@@ -86,25 +184,39 @@ where
         let mut records = Records::Here {
             record,
             out: Vec::new(),
+            leaving: None,
         };
         let r = train(&mut records)?;
-        return Ok((r, records.take_back().1));
+        return Ok((r, records.into_records()));
     }
+    let desk = Mutex::new(Desk {
+        record: Some(record),
+        out: Vec::new(),
+        done: 0,
+    });
     std::thread::scope(|s| {
         let (to, from) = sync_channel::<(usize, Network)>(QUEUE);
-        let mut record = record;
+        let desk = &desk;
         let taking = s.spawn(move || {
-            let mut out = Vec::new();
             for (at, net) in from {
-                out.push(Record::of(at, &net, record(&net)));
+                let mut d = desk.lock().unwrap_or_else(|p| p.into_inner());
+                let Desk { record, out, done } = &mut *d;
+                if let Some(record) = record {
+                    out.push(Record::of(at, &net, record(&net)));
+                }
+                *done += 1;
             }
-            (record, out)
         });
-        let mut records = Records::Aside { to, taking };
+        let mut records = Records::Aside {
+            to,
+            taking,
+            desk,
+            sent: 0,
+        };
         // On an error the records are dropped with the run, but the
         // recording thread is still joined (its queue is short).
         let r = train(&mut records);
-        let out = records.take_back().1;
+        let out = records.into_records();
         Ok((r?, out))
     })
 }
@@ -114,6 +226,8 @@ mod tests {
     use super::*;
     use crate::error::StragenError;
     use crate::second_core::force;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
 
     /// A network of `n` nodes on a line.
     fn line(n: usize) -> Network {
@@ -167,6 +281,75 @@ mod tests {
                     .collect::<Vec<_>>()
             };
             assert_eq!(bits(&run(true, &sizes)), bits(&here), "{sizes:?}");
+        }
+    }
+
+    /// A recorder that also notes the thread of each record, and waits for
+    /// `go` before its first one.
+    fn noting(
+        go: Arc<AtomicBool>,
+        threads: Arc<Mutex<Vec<std::thread::ThreadId>>>,
+    ) -> impl FnMut(&Network) -> (f64, f64) + Send {
+        let mut inner = chained();
+        move |net: &Network| {
+            while !go.load(Ordering::Acquire) {
+                std::thread::yield_now();
+            }
+            threads.lock().unwrap().push(std::thread::current().id());
+            inner(net)
+        }
+    }
+
+    /// Waits until the second thread has recorded every copy handed to it.
+    fn wait_idle<F: Send>(records: &Records<'_, F>) {
+        if let Records::Aside { desk, sent, .. } = records {
+            while desk.lock().unwrap().done != *sent {
+                std::thread::yield_now();
+            }
+        }
+    }
+
+    /// The last record: on the training thread once the second is idle,
+    /// handed over behind a busy one; the same records either way.
+    #[test]
+    fn the_last_record_is_taken_here_when_the_second_thread_is_idle() {
+        let sizes = [3, 5, 8, 13];
+        let here = run(false, &sizes);
+        for idle in [true, false] {
+            let go = Arc::new(AtomicBool::new(idle));
+            let threads = Arc::new(Mutex::new(Vec::new()));
+            force(Some(true));
+            let (_, out) = with_records(0, noting(go.clone(), threads.clone()), |records| {
+                for (at, &n) in sizes[..3].iter().enumerate() {
+                    records.take(at, &line(n));
+                }
+                if idle {
+                    wait_idle(records);
+                }
+                records.take_last(3, &line(sizes[3]));
+                // A busy thread is held in its first record until now.
+                go.store(true, Ordering::Release);
+                Ok(())
+            })
+            .unwrap();
+            force(None);
+            let key = |r: &[Record]| {
+                r.iter()
+                    .map(|r| {
+                        (
+                            r.iteration,
+                            r.nodes,
+                            r.error.to_bits(),
+                            r.winner_error.to_bits(),
+                        )
+                    })
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(key(&out), key(&here), "idle {idle}");
+            let threads = threads.lock().unwrap();
+            let me = std::thread::current().id();
+            assert!(threads[..3].iter().all(|&t| t != me), "idle {idle}");
+            assert_eq!(threads[3] == me, idle, "idle {idle}");
         }
     }
 

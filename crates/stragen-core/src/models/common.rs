@@ -821,7 +821,11 @@ impl<T: SignalStep + std::fmt::Debug> Resumable for SignalRun<T> {
                 trainer.step(rows.row(row), done);
                 check_finite_every(trainer.net(), done, done == end, T::NAME, T::UNSTABLE)?;
                 if recording && schedule.records_at(done, end) {
-                    records.take(done, trainer.net());
+                    if done == end {
+                        records.take_last(done, trainer.net());
+                    } else {
+                        records.take(done, trainer.net());
+                    }
                 }
                 Ok(())
             })
