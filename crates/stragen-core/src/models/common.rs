@@ -2,14 +2,14 @@
 //! group, the setup of a GNG/GWR run (columns, learning units, the history's
 //! validation rows) and the edge-ageing step.
 
+use super::validation::{Source, Validation, ValidationDraw};
 use super::{Data, Progress, State};
 use crate::geometry::{ColumnSpace, Metric};
 use crate::graph::Network;
-use crate::history_error::HistoryError;
 use crate::history_schedule::HistorySchedule;
 use crate::layout::select_cols;
 use crate::layout::Layout;
-use crate::metrics::{babbling_rows, History};
+use crate::metrics::History;
 use crate::normalize::MinMax;
 use crate::progress::{check_finite_every, run_chunked};
 use crate::records_aside::with_records;
@@ -248,15 +248,12 @@ pub(crate) struct Setup {
     normalised: Option<Arc<Vec<f64>>>,
     /// Scratch: the row last normalised on the fly.
     row: Vec<f64>,
-    /// The history's validation stream and its nearest-node caches; `None`
-    /// when the history is off.
-    pub history: Option<HistoryError>,
-    /// The distinct data rows the history's validation samples are (of the
-    /// first data, so that streamed states do not move them), raw units,
-    /// row-major: what the history reads instead of the whole data.
-    history_raw: Vec<f64>,
-    /// The same rows in learning units; empty when they are the raw units.
-    history_learn: Vec<f64>,
+    /// The history's validation samples and their nearest-node caches;
+    /// `None` when the history is off or its samples are not drawn yet.
+    history: Option<Validation>,
+    /// The history's samples to draw by the first record
+    /// (`models/validation.rs`).
+    history_draw: Option<ValidationDraw>,
     /// How nodes move on each column, in learning units
     /// ([`learning_space`]).
     pub space: ColumnSpace,
@@ -285,16 +282,14 @@ impl Setup {
         let val_cols = validation_cols(layout, validation_group, features)?;
         let mut setup = Setup::prepare(data, features_cols, normalize);
         if history_every > 0 {
-            let rows = babbling_rows(
-                data.raw(),
-                setup.dim,
-                &val_cols,
-                history_samples,
-                VALIDATION_Q,
-                seed ^ HISTORY_STREAM,
-            );
-            let search_metric = setup.space.metric(&setup.features);
-            setup.attach_history(&val_cols, rows, Some(&search_metric));
+            setup.history_draw = Some(ValidationDraw {
+                val_cols,
+                samples: history_samples,
+                q: VALIDATION_Q,
+                seed: seed ^ HISTORY_STREAM,
+                rows: setup.n_rows(),
+                metric: setup.space.metric(&setup.features),
+            });
         }
         Ok(setup)
     }
@@ -324,8 +319,7 @@ impl Setup {
             normalised,
             row: vec![0.0; dim],
             history: None,
-            history_raw: Vec::new(),
-            history_learn: Vec::new(),
+            history_draw: None,
             space: ColumnSpace::linear(dim),
             seen: vec![id],
             data_id: id,
@@ -337,51 +331,25 @@ impl Setup {
     /// Turns the history on: validation samples `rows` of the data (row
     /// numbers, the first data's), measured on columns `val_cols`, for a
     /// network searching its features under `metric` (see
-    /// [`HistoryError::new`]). Only the distinct rows are kept.
+    /// [`Validation::new`]).
     pub fn attach_history(
         &mut self,
         val_cols: &[usize],
         rows: Vec<usize>,
         metric: Option<&Metric>,
     ) {
-        let dim = self.dim;
-        let mut distinct = rows.clone();
-        distinct.sort_unstable();
-        distinct.dedup();
-        // Each sample's place among the distinct rows (always found).
-        let local: Vec<usize> = rows
-            .iter()
-            .map(|r| distinct.binary_search(r).unwrap_or_else(|i| i))
-            .collect();
-        self.history_raw = distinct
-            .iter()
-            .flat_map(|&r| self.raw[r * dim..(r + 1) * dim].iter().copied())
-            .collect();
-        self.history_learn = if self.normalize {
-            self.history_raw
-                .chunks_exact(dim)
-                .flat_map(|row| (0..dim).map(move |c| (c, row[c])))
-                .map(|(c, x)| self.scale.forward_value(c, x))
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let learn = if self.normalize {
-            &self.history_learn
-        } else {
-            &self.history_raw
-        };
-        let scale = self.normalize.then_some(&self.scale);
-        self.history = Some(HistoryError::new(
-            &self.history_raw,
-            learn,
-            dim,
-            val_cols,
-            &self.features,
-            local,
-            scale,
-            metric,
-        ));
+        self.history = Some(Validation::new(self.source(), val_cols, rows, metric));
+        self.history_draw = None;
+    }
+
+    /// What the history's samples are built from.
+    fn source(&self) -> Source<'_> {
+        Source {
+            raw: &self.raw,
+            dim: self.dim,
+            scale: self.normalize.then_some(&self.scale),
+            features: &self.features,
+        }
     }
 
     /// The smallest value of each column in learning units (as
@@ -534,16 +502,16 @@ impl Setup {
             },
             scratch: &mut self.row,
         };
-        let learn = if self.normalize {
-            &self.history_learn
-        } else {
-            &self.history_raw
-        };
-        let recorder = self.history.as_mut().map(|history| Recorder {
-            history,
-            raw: &self.history_raw,
-            learn,
-            scale,
+        let on = self.history.is_some() || self.history_draw.is_some();
+        let recorder = on.then_some(Recorder {
+            history: &mut self.history,
+            draw: &self.history_draw,
+            source: Source {
+                raw: &self.raw,
+                dim: self.dim,
+                scale,
+                features: &self.features,
+            },
         });
         (rows, recorder)
     }
@@ -559,7 +527,10 @@ impl Setup {
     /// The history searches every validation sample afresh at every record
     /// (the naive twin of its nearest-node caches, for the tests).
     pub fn naive_history(&mut self) {
-        self.history = self.history.take().map(HistoryError::naive);
+        if let (None, Some(draw)) = (&self.history, &self.history_draw) {
+            self.history = Some(draw.draw(self.source()));
+        }
+        self.history = self.history.take().map(Validation::naive);
     }
 }
 
@@ -599,17 +570,23 @@ impl<'a> StepRows<'a> {
 /// The history's validation error of a [`Setup`], borrowed apart from its
 /// rows.
 pub(crate) struct Recorder<'a> {
-    history: &'a mut HistoryError,
-    raw: &'a [f64],
-    learn: &'a [f64],
-    scale: Option<&'a MinMax>,
+    history: &'a mut Option<Validation>,
+    /// The samples to draw by the first record, if not drawn yet.
+    draw: &'a Option<ValidationDraw>,
+    source: Source<'a>,
 }
 
 impl Recorder<'_> {
     /// Validation errors of `net` in raw units of the validation columns:
     /// to the nearest node on them, and to the node the net itself picks.
     pub fn record(&mut self, net: &Network) -> (f64, f64) {
-        self.history.record(net, self.raw, self.learn, self.scale)
+        let source = self.source;
+        let history = match (&mut *self.history, self.draw) {
+            (Some(h), _) => h,
+            (slot @ None, Some(draw)) => slot.insert(draw.draw(source)),
+            (None, None) => unreachable!("a recorder has samples or their draw"),
+        };
+        history.record(net, source.scale)
     }
 }
 

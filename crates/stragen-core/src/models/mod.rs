@@ -28,6 +28,7 @@ pub mod som;
 pub mod state;
 pub mod stragen;
 pub mod trn;
+pub(crate) mod validation;
 
 #[cfg(test)]
 mod memory_tests;
