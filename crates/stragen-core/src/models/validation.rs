@@ -5,8 +5,8 @@
 //! A signal model's samples are drawn by the run's first record rather
 //! than before the training (docs/design.md, "History records aside"):
 //! recorded on a second thread, the draw (a Motor Babbling pass of 1000
-//! draws, a sixtieth of GNG's 40 000-signal fit) runs there instead of
-//! ahead of the first signal. The draw reads the first data's rows alone,
+//! draws, 2 % of GNG's 40 000-signal fit) runs there instead of ahead of
+//! the first signal. The draw reads the first data's rows alone,
 //! whatever was streamed in before it, so the samples are the same.
 
 use crate::geometry::Metric;
