@@ -502,17 +502,18 @@ impl Setup {
             },
             scratch: &mut self.row,
         };
-        let on = self.history.is_some() || self.history_draw.is_some();
-        let recorder = on.then_some(Recorder {
-            history: &mut self.history,
-            draw: &self.history_draw,
-            source: Source {
-                raw: &self.raw,
-                dim: self.dim,
-                scale,
-                features: &self.features,
-            },
-        });
+        let source = Source {
+            raw: &self.raw,
+            dim: self.dim,
+            scale,
+            features: &self.features,
+        };
+        let samples = match (&mut self.history, self.history_draw.as_ref()) {
+            (Some(drawn), _) => Some(Samples::Drawn(drawn)),
+            (slot, Some(draw)) => Some(Samples::ToDraw(slot, draw)),
+            (None, None) => None,
+        };
+        let recorder = samples.map(|samples| Recorder { samples, source });
         (rows, recorder)
     }
 
@@ -570,10 +571,15 @@ impl<'a> StepRows<'a> {
 /// The history's validation error of a [`Setup`], borrowed apart from its
 /// rows.
 pub(crate) struct Recorder<'a> {
-    history: &'a mut Option<Validation>,
-    /// The samples to draw by the first record, if not drawn yet.
-    draw: &'a Option<ValidationDraw>,
+    samples: Samples<'a>,
     source: Source<'a>,
+}
+
+/// A recorder's validation samples: drawn, or to draw by its first record
+/// into the setup's slot.
+enum Samples<'a> {
+    Drawn(&'a mut Validation),
+    ToDraw(&'a mut Option<Validation>, &'a ValidationDraw),
 }
 
 impl Recorder<'_> {
@@ -581,10 +587,9 @@ impl Recorder<'_> {
     /// to the nearest node on them, and to the node the net itself picks.
     pub fn record(&mut self, net: &Network) -> (f64, f64) {
         let source = self.source;
-        let history = match (&mut *self.history, self.draw) {
-            (Some(h), _) => h,
-            (slot @ None, Some(draw)) => slot.insert(draw.draw(source)),
-            (None, None) => unreachable!("a recorder has samples or their draw"),
+        let history = match &mut self.samples {
+            Samples::Drawn(drawn) => &mut **drawn,
+            Samples::ToDraw(slot, draw) => slot.get_or_insert_with(|| draw.draw(source)),
         };
         history.record(net, source.scale)
     }
