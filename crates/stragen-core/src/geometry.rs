@@ -315,7 +315,6 @@ struct Circle {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct FixedCircles<const N: usize> {
     circles: [Circle; N],
-    dim: usize,
 }
 
 impl<const N: usize> FixedCircles<N> {
@@ -325,7 +324,6 @@ impl<const N: usize> FixedCircles<N> {
     /// the periodic ones written over.
     #[inline(always)]
     pub(crate) fn move_row(&self, w: &mut [f64], x: &[f64], rate: f64) {
-        debug_assert!(w.len() == self.dim && x.len() == self.dim);
         let value: [f64; N] = std::array::from_fn(|j| w[self.circles[j].col]);
         let target: [f64; N] = std::array::from_fn(|j| x[self.circles[j].col]);
         let moved = toward_on_circles(value, target, rate, &self.circles);
@@ -494,10 +492,7 @@ impl ColumnSpace {
     #[inline(always)]
     pub(crate) fn fixed_circles<const N: usize>(&self, x: &[f64]) -> Option<FixedCircles<N>> {
         let circles = <[Circle; N]>::try_from(self.circles.as_slice()).ok()?;
-        (x.len() == self.dim()).then_some(FixedCircles {
-            circles,
-            dim: self.dim(),
-        })
+        (x.len() == self.dim()).then_some(FixedCircles { circles })
     }
 
     /// [`ColumnSpace::move_toward`] column by column ([`Topology::toward`]).

@@ -976,10 +976,6 @@ mod tests {
         net
     }
 
-    /// Moving a node list at once is moving its nodes one by one: the same
-    /// weights, move counts and search answers, on 1 to 5 eta columns of
-    /// 6-column nodes (1 to 4 take the fixed-size path), repeated ids
-    /// included, and on a periodic column (one by one).
     /// A node's neighbour distances are `eta_dist` each, bit for bit, in
     /// the list's order: over 1 to 5 eta columns (the fixed-size path and
     /// past it), Euclidean or with a periodic column.
@@ -1022,6 +1018,10 @@ mod tests {
         }
     }
 
+    /// Moving a node list at once is moving its nodes one by one: the same
+    /// weights, move counts and search answers, on 1 to 5 eta columns of
+    /// 6-column nodes (1 to 4 take the fixed-size path), repeated ids
+    /// included, on spaces with 0 to 3 periodic columns.
     #[test]
     fn moving_a_node_list_is_moving_each_node() {
         use crate::geometry::Topology;

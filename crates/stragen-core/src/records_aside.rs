@@ -69,7 +69,7 @@ impl<'scope, F: FnMut(&Network) -> (f64, f64) + Send> Records<'scope, F> {
                 *sent += 1;
                 return;
             }
-            *self = self.take_back();
+            self.record_here_from_now(true);
         }
         self.record_here(at, net);
     }
@@ -84,21 +84,10 @@ impl<'scope, F: FnMut(&Network) -> (f64, f64) + Send> Records<'scope, F> {
             if !idle {
                 return self.take(at, net);
             }
-            let Records::Aside {
-                to, taking, desk, ..
-            } = std::mem::replace(self, Records::Moving)
-            else {
-                unreachable!("matched above")
-            };
             // Nothing is queued, so the thread never looks at the desk
-            // again: it ends once it wakes to the closed channel.
-            drop(to);
-            let (record, out) = desk_contents(desk);
-            *self = Records::Here {
-                record,
-                out,
-                leaving: Some(taking),
-            };
+            // again: it ends once it wakes to the closed channel, joined
+            // at the end.
+            self.record_here_from_now(false);
         }
         self.record_here(at, net);
     }
@@ -109,48 +98,61 @@ impl<'scope, F: FnMut(&Network) -> (f64, f64) + Send> Records<'scope, F> {
         }
     }
 
-    /// The run recording on this thread from now on, every record so far
-    /// taken: the second thread, if any, ended and joined.
-    fn take_back(&mut self) -> Records<'scope, F> {
-        match std::mem::replace(self, Records::Moving) {
+    /// The recorder and every record so far, the second thread, if any,
+    /// ended: joined now if `join_now`, else handed back to be joined
+    /// later (it must have nothing left to record).
+    fn take_back(&mut self, join_now: bool) -> Taken<'scope, F> {
+        let (record, out, leaving) = match std::mem::replace(self, Records::Moving) {
             Records::Here {
                 record,
                 out,
                 leaving,
-            } => {
-                if let Some(thread) = leaving {
-                    join(thread);
-                }
-                Records::Here {
-                    record,
-                    out,
-                    leaving: None,
-                }
-            }
+            } => (record, out, leaving),
             Records::Aside {
                 to, taking, desk, ..
             } => {
                 drop(to);
-                join(taking);
+                let leaving = if join_now {
+                    // Before the desk is read: it may still be recording.
+                    join(taking);
+                    None
+                } else {
+                    Some(taking)
+                };
                 let (record, out) = desk_contents(desk);
-                Records::Here {
-                    record,
-                    out,
-                    leaving: None,
-                }
+                (record, out, leaving)
             }
             Records::Moving => unreachable!("records are never left moving"),
-        }
+        };
+        let leaving = match leaving {
+            Some(thread) if join_now => {
+                join(thread);
+                None
+            }
+            other => other,
+        };
+        (record, out, leaving)
+    }
+
+    /// The run recording on this thread from now on ([`Records::take_back`]).
+    fn record_here_from_now(&mut self, join_now: bool) {
+        let (record, out, leaving) = self.take_back(join_now);
+        *self = Records::Here {
+            record,
+            out,
+            leaving,
+        };
     }
 
     /// Every record, in order; the second thread, if any, joined.
     fn into_records(mut self) -> Vec<Record> {
-        match self.take_back() {
-            Records::Here { out, .. } => out,
-            _ => unreachable!("taken back"),
-        }
+        self.take_back(true).1
     }
 }
+
+/// What [`Records::take_back`] gives back: the recorder, the records, and
+/// the recording thread if it is still to be joined.
+type Taken<'scope, F> = (F, Vec<Record>, Option<ScopedJoinHandle<'scope, ()>>);
 
 /// Joins the recording thread, raising its panic if it had one.
 fn join(thread: ScopedJoinHandle<'_, ()>) {

@@ -78,11 +78,10 @@ impl RandomOrder {
 /// sample is swapped to the end of the unpresented ones (the order
 /// swap-remove leaves). The presented ones stay behind them, so when a pass
 /// ends the pool is put back in row order from its own entries: the data's
-/// eta columns are held once (for a moment twice, up to 2^20 rows).
-/// Rows streamed in later
-/// ([`MotorBabbling::add_rows`]) join the pool of the current pass at the
-/// end of its unpresented rows: nothing else indexes the pool, so nothing
-/// needs rebuilding.
+/// eta columns are held once (for a moment twice, up to 2^20 rows). Rows
+/// streamed in later ([`MotorBabbling::add_rows`]) join the pool of the
+/// current pass at the end of its unpresented rows: nothing else indexes
+/// the pool, so nothing needs rebuilding.
 ///
 /// A sampler made by [`MotorBabbling::in_place`] holds no coordinates: its
 /// draws ([`MotorBabbling::next_reading`]) read each candidate's from the
