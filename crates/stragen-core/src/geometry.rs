@@ -315,6 +315,8 @@ struct Circle {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct FixedCircles<const N: usize> {
     circles: [Circle; N],
+    /// The row's values on the circles, read once for the run.
+    target: [f64; N],
 }
 
 impl<const N: usize> FixedCircles<N> {
@@ -325,8 +327,7 @@ impl<const N: usize> FixedCircles<N> {
     #[inline(always)]
     pub(crate) fn move_row(&self, w: &mut [f64], x: &[f64], rate: f64) {
         let value: [f64; N] = std::array::from_fn(|j| w[self.circles[j].col]);
-        let target: [f64; N] = std::array::from_fn(|j| x[self.circles[j].col]);
-        let moved = toward_on_circles(value, target, rate, &self.circles);
+        let moved = toward_on_circles(value, self.target, rate, &self.circles);
         move_linear(w, x, rate);
         for (c, m) in self.circles.iter().zip(moved) {
             w[c.col] = m;
@@ -492,7 +493,11 @@ impl ColumnSpace {
     #[inline(always)]
     pub(crate) fn fixed_circles<const N: usize>(&self, x: &[f64]) -> Option<FixedCircles<N>> {
         let circles = <[Circle; N]>::try_from(self.circles.as_slice()).ok()?;
-        (x.len() == self.dim()).then_some(FixedCircles { circles })
+        if x.len() != self.dim() {
+            return None;
+        }
+        let target = std::array::from_fn(|j| x[circles[j].col]);
+        Some(FixedCircles { circles, target })
     }
 
     /// [`ColumnSpace::move_toward`] column by column ([`Topology::toward`]).

@@ -383,7 +383,13 @@ impl Network {
     /// periodic column of the network's space ([`Network::with_space`]).
     #[inline]
     pub fn move_toward(&mut self, i: usize, x: &[f64], rate: f64) {
-        self.move_each(std::iter::once(i as u32), x, rate);
+        self.move_each(
+            OneNode {
+                node: i as u32,
+                rate,
+            },
+            x,
+        );
     }
 
     /// [`Network::move_toward`] on any space and any number of eta columns.
@@ -395,11 +401,19 @@ impl Network {
         self.sync_index(i);
     }
 
+    /// Whether the map is large enough for [`Network::prefetch_adjacency`]
+    /// and [`Network::prefetch_neighbours`] to ask for anything: below
+    /// it, it stays in a core's caches.
+    #[inline]
+    pub fn prefetches(&self) -> bool {
+        self.n_nodes() >= PREFETCH_FROM_NODES
+    }
+
     /// Asks the CPU for node `i`'s list of neighbours (maps of 4096 nodes
     /// and more), so that work not needing it can run while it comes.
     #[inline]
     pub fn prefetch_adjacency(&self, i: usize) {
-        if self.n_nodes() >= PREFETCH_FROM_NODES {
+        if self.prefetches() {
             self.adj.prefetch(i);
         }
     }
@@ -409,11 +423,17 @@ impl Network {
     /// once: on a map too large for the caches these are a few dozen
     /// random cache lines, which the step would otherwise wait for one
     /// neighbour at a time. Smaller maps skip it.
-    #[inline]
+    #[inline(always)]
     pub fn prefetch_neighbours(&self, i: usize) {
-        if self.n_nodes() < PREFETCH_FROM_NODES {
-            return;
+        if self.prefetches() {
+            self.prefetch_neighbours_now(i);
         }
+    }
+
+    /// [`Network::prefetch_neighbours`] on a large map: apart, so that a
+    /// small map's step pays for the size check alone, not for a call.
+    #[inline(never)]
+    fn prefetch_neighbours_now(&self, i: usize) {
         for &(n, e) in self.adj.list(i) {
             let n = n as usize;
             crate::prefetch::prefetch(&self.weights[n * self.dim]);
@@ -423,29 +443,49 @@ impl Network {
         }
     }
 
-    /// [`Network::move_toward`] for each node of `ids` in turn (a winner's
-    /// neighbours): the same moves, with what each move looks up (the
-    /// space's topology, the eta columns, the index's kind) taken once for
-    /// all of them on a linear space over 1 to 4 eta columns.
-    pub fn move_all_toward(&mut self, ids: &[u32], x: &[f64], rate: f64) {
-        self.move_each(ids.iter().copied(), x, rate);
+    /// [`Network::move_toward`] for each `(node, rate)` of `moves` in turn
+    /// (a winner and its neighbours): the same moves, with what each move
+    /// looks up (the space's topology, the eta columns, the index's kind)
+    /// taken once for all of them over 1 to 4 eta columns.
+    pub fn move_all_toward(&mut self, moves: &[(u32, f64)], x: &[f64]) {
+        self.move_each(Listed(moves), x);
     }
 
     /// [`Network::move_all_toward`] for node `i`'s neighbours, in its
     /// list's order, read in place rather than copied out first.
     pub fn move_neighbours_toward(&mut self, i: usize, x: &[f64], rate: f64) {
-        // Set aside while the nodes move: a move never changes the topology.
-        let adj = std::mem::take(&mut self.adj);
-        self.move_each(adj.list(i).iter().map(|&(n, _)| n), x, rate);
-        self.adj = adj;
+        self.move_each(NeighboursOf { node: i, rate }, x);
     }
 
+    /// [`Network::move_toward`] for winner `i` by `winner_rate`, then
+    /// [`Network::move_neighbours_toward`] by `neighbour_rate`: the same
+    /// moves in the same order, in one loop, so that what the moves look
+    /// up is looked up once for the step: with the list read in place
+    /// rather than set aside (the two calls' setup and the list's round
+    /// trip were 4 % of GNG's 40 000-signal fit on the two-link dataset,
+    /// 84.3 against 80.6 M instructions).
+    pub fn move_winner_and_neighbours_toward(
+        &mut self,
+        i: usize,
+        x: &[f64],
+        winner_rate: f64,
+        neighbour_rate: f64,
+    ) {
+        let moves = WinnerAndNeighbours {
+            winner: i,
+            winner_rate,
+            rate: neighbour_rate,
+        };
+        self.move_each(moves, x);
+    }
+
+    /// Moves each node of `moves` by its rate towards `x`.
     #[inline(always)]
-    fn move_each(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
+    fn move_each(&mut self, moves: impl Moves, x: &[f64]) {
         if self.space.is_linear() {
-            self.move_each_fixed::<LINEAR>(ids, x, rate);
+            self.move_each_fixed::<LINEAR>(moves, x);
         } else {
-            self.move_each_on_circles(ids, x, rate);
+            self.move_each_on_circles(moves, x);
         }
     }
 
@@ -458,11 +498,11 @@ impl Network {
     /// way, 9.5. One or two periodic columns are moved in the loop itself
     /// ([`crate::geometry::FixedCircles::move_row`]), without a call a node.
     #[inline(never)]
-    fn move_each_on_circles(&mut self, ids: impl Iterator<Item = u32>, x: &[f64], rate: f64) {
+    fn move_each_on_circles(&mut self, moves: impl Moves, x: &[f64]) {
         match self.space.n_circles() {
-            1 => self.move_each_fixed::<1>(ids, x, rate),
-            2 => self.move_each_fixed::<2>(ids, x, rate),
-            _ => self.move_each_fixed::<ANY_CIRCLES>(ids, x, rate),
+            1 => self.move_each_fixed::<1>(moves, x),
+            2 => self.move_each_fixed::<2>(moves, x),
+            _ => self.move_each_fixed::<ANY_CIRCLES>(moves, x),
         }
     }
 
@@ -470,18 +510,21 @@ impl Network {
     /// them. `CIRCLES`: the space's number of periodic columns, or
     /// [`ANY_CIRCLES`] ([`LINEAR`]: none).
     #[inline(always)]
-    fn move_each_fixed<const CIRCLES: usize>(
-        &mut self,
-        ids: impl Iterator<Item = u32>,
-        x: &[f64],
-        rate: f64,
-    ) {
+    fn move_each_fixed<const CIRCLES: usize>(&mut self, moves: impl Moves, x: &[f64]) {
         match self.eta.len() {
-            1 => self.move_all_fixed::<1, CIRCLES>(ids, x, rate),
-            2 => self.move_all_fixed::<2, CIRCLES>(ids, x, rate),
-            3 => self.move_all_fixed::<3, CIRCLES>(ids, x, rate),
-            4 => self.move_all_fixed::<4, CIRCLES>(ids, x, rate),
-            _ => ids.for_each(|i| self.move_one(i as usize, x, rate)),
+            1 => self.move_all_fixed::<1, CIRCLES>(moves, x),
+            2 => self.move_all_fixed::<2, CIRCLES>(moves, x),
+            3 => self.move_all_fixed::<3, CIRCLES>(moves, x),
+            4 => self.move_all_fixed::<4, CIRCLES>(moves, x),
+            _ => {
+                // Set aside while the nodes move: a move never changes the
+                // topology.
+                let adj = std::mem::take(&mut self.adj);
+                for (i, rate) in moves.each(&adj) {
+                    self.move_one(i as usize, x, rate);
+                }
+                self.adj = adj;
+            }
         }
     }
 
@@ -493,9 +536,8 @@ impl Network {
     #[inline(always)]
     fn move_all_fixed<const K: usize, const CIRCLES: usize>(
         &mut self,
-        ids: impl Iterator<Item = u32>,
+        moves: impl Moves,
         x: &[f64],
-        rate: f64,
     ) {
         let Network {
             dim,
@@ -504,8 +546,10 @@ impl Network {
             moves: counts,
             index,
             space,
+            adj,
             ..
         } = self;
+        let ids = moves.each(adj);
         let rows = MovedRows::<K> {
             dim: *dim,
             eta: std::array::from_fn(|j| eta[j]),
@@ -513,15 +557,15 @@ impl Network {
             moves: counts,
             index,
         };
-        let any = |w: &mut [f64]| space.move_toward(w, x, rate);
+        let any = |w: &mut [f64], rate| space.move_toward(w, x, rate);
         match CIRCLES {
-            LINEAR => rows.move_each(ids, |w| crate::geometry::move_linear(w, x, rate)),
+            LINEAR => rows.move_each(ids, |w, rate| crate::geometry::move_linear(w, x, rate)),
             1 => match space.fixed_circles::<1>(x) {
-                Some(c) => rows.move_each(ids, |w| c.move_row(w, x, rate)),
+                Some(c) => rows.move_each(ids, |w, rate| c.move_row(w, x, rate)),
                 None => rows.move_each(ids, any),
             },
             2 => match space.fixed_circles::<2>(x) {
-                Some(c) => rows.move_each(ids, |w| c.move_row(w, x, rate)),
+                Some(c) => rows.move_each(ids, |w, rate| c.move_row(w, x, rate)),
                 None => rows.move_each(ids, any),
             },
             _ => rows.move_each(ids, any),
@@ -932,6 +976,105 @@ impl BridgeScratch {
     }
 }
 
+/// Which nodes a run of moves moves, each with its rate
+/// ([`Network::move_each`]): a list of neighbours is read from the
+/// network's lists in place, borrowed apart from the rows that move.
+trait Moves {
+    /// The nodes and their rates, in order.
+    fn each<'a>(self, adj: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
+    where
+        Self: 'a;
+}
+
+/// One node ([`Network::move_toward`]).
+struct OneNode {
+    node: u32,
+    rate: f64,
+}
+
+impl Moves for OneNode {
+    #[inline(always)]
+    fn each<'a>(self, _: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
+    where
+        Self: 'a,
+    {
+        std::iter::once((self.node, self.rate))
+    }
+}
+
+/// A list of nodes, each with its rate ([`Network::move_all_toward`]).
+struct Listed<'a>(&'a [(u32, f64)]);
+
+impl Moves for Listed<'_> {
+    #[inline(always)]
+    fn each<'a>(self, _: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
+    where
+        Self: 'a,
+    {
+        self.0.iter().copied()
+    }
+}
+
+/// A node's neighbours at one rate ([`Network::move_neighbours_toward`]).
+struct NeighboursOf {
+    node: usize,
+    rate: f64,
+}
+
+impl Moves for NeighboursOf {
+    #[inline(always)]
+    fn each<'a>(self, adj: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
+    where
+        Self: 'a,
+    {
+        adj.list(self.node)
+            .iter()
+            .map(move |&(n, _)| (n, self.rate))
+    }
+}
+
+/// A winner at its rate, then its neighbours at theirs
+/// ([`Network::move_winner_and_neighbours_toward`]).
+struct WinnerAndNeighbours {
+    winner: usize,
+    winner_rate: f64,
+    rate: f64,
+}
+
+impl Moves for WinnerAndNeighbours {
+    #[inline(always)]
+    fn each<'a>(self, adj: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
+    where
+        Self: 'a,
+    {
+        WinnerThenList {
+            winner: Some((self.winner as u32, self.winner_rate)),
+            list: adj.list(self.winner).iter(),
+            rate: self.rate,
+        }
+    }
+}
+
+/// [`WinnerAndNeighbours`]'s nodes: a plain loop over it keeps one copy
+/// of the move's body, where a chain of two iterators is folded as two.
+struct WinnerThenList<'a> {
+    winner: Option<(u32, f64)>,
+    list: std::slice::Iter<'a, (u32, u32)>,
+    rate: f64,
+}
+
+impl Iterator for WinnerThenList<'_> {
+    type Item = (u32, f64);
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<(u32, f64)> {
+        match self.winner.take() {
+            Some(w) => Some(w),
+            None => self.list.next().map(|&(n, _)| (n, self.rate)),
+        }
+    }
+}
+
 /// The parts of a [`Network`] a list of moves writes, borrowed apart
 /// from its space ([`Network::move_all_fixed`]), so that what a move
 /// reads of the space can stay in registers for the whole list.
@@ -944,15 +1087,20 @@ struct MovedRows<'a, const K: usize> {
 }
 
 impl<const K: usize> MovedRows<'_, K> {
-    /// Moves the row of each node of `ids` by `move_row`, counts the move
-    /// and hands the node's eta coordinates to the index.
+    /// Moves the row of each node of `ids` by `move_row` at the node's
+    /// rate, counts the move and hands the node's eta coordinates to the
+    /// index.
     #[inline(always)]
-    fn move_each(self, ids: impl Iterator<Item = u32>, mut move_row: impl FnMut(&mut [f64])) {
+    fn move_each(
+        self,
+        ids: impl Iterator<Item = (u32, f64)>,
+        mut move_row: impl FnMut(&mut [f64], f64),
+    ) {
         let dim = self.dim;
-        for i in ids {
+        for (i, rate) in ids {
             let i = i as usize;
             let w = &mut self.weights[i * dim..(i + 1) * dim];
-            move_row(w);
+            move_row(w, rate);
             let p: [f64; K] = std::array::from_fn(|j| w[self.eta[j]]);
             self.moves[i] = self.moves[i].saturating_add(1);
             self.index.set_fixed(i, p);
@@ -1061,10 +1209,14 @@ mod tests {
                 let x = point(&mut r);
                 // The oracle: each node by the path of any space and any
                 // number of eta columns.
-                for &i in &ids {
-                    one.move_one(i as usize, &x, 0.3);
+                let moves: Vec<(u32, f64)> = ids
+                    .iter()
+                    .map(|&i| (i, 0.1 + 0.1 * f64::from(i % 5)))
+                    .collect();
+                for &(i, rate) in &moves {
+                    one.move_one(i as usize, &x, rate);
                 }
-                all.move_all_toward(&ids, &x, 0.3);
+                all.move_all_toward(&moves, &x);
                 // A node's neighbours, read in place from its list.
                 let c = crate::sampling::below(&mut r, 40);
                 let x = point(&mut r);
@@ -1072,6 +1224,14 @@ mod tests {
                     one.move_one(n, &x, 0.3);
                 }
                 all.move_neighbours_toward(c, &x, 0.3);
+                // A winner, then its neighbours at their own rate.
+                let c = crate::sampling::below(&mut r, 40);
+                let x = point(&mut r);
+                one.move_one(c, &x, 0.5);
+                for n in one.neighbors(c).collect::<Vec<_>>() {
+                    one.move_one(n, &x, 0.05);
+                }
+                all.move_winner_and_neighbours_toward(c, &x, 0.5, 0.05);
             }
             let bits = |n: &Network| {
                 n.all_weights()

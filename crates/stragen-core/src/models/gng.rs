@@ -576,15 +576,25 @@ impl Trainer {
             let u = self.utility.current(s, &self.decay) + (nt.second_sq - nt.first_sq);
             self.utility.set(s, u, &self.decay);
         }
-        // Step 6, the winner: the whole weight vector moves.
-        net.move_toward(s1, xi, p.eps_b);
+        // Step 6 moves the winner's whole weight vector, then its
+        // neighbours' (s2 among them after step 4). A map in cache moves
+        // them in one loop after step 4 (the same moves: step 4 reads no
+        // weights); a larger one moves the winner first, while its list of
+        // neighbours is fetched.
+        let in_cache = !net.prefetches();
+        if !in_cache {
+            net.move_toward(s1, xi, p.eps_b);
+            net.prefetch_neighbours(s1);
+        }
         // Step 4: connect, or refresh the edge's age.
-        net.prefetch_neighbours(s1);
         if let Some((e, _)) = net.connect(s1, s2) {
             *net.age_mut(e) = 0;
         }
-        // Step 6, its neighbours (s2 among them now).
-        net.move_neighbours_toward(s1, xi, p.eps_n);
+        if in_cache {
+            net.move_winner_and_neighbours_toward(s1, xi, p.eps_b, p.eps_n);
+        } else {
+            net.move_neighbours_toward(s1, xi, p.eps_n);
+        }
         // Steps 7-8.
         self.ages.age_and_prune(net, s1, p.max_age);
         if let Some(tree) = &mut self.largest {

@@ -317,7 +317,8 @@ struct Trainer {
     net: Network,
     history: History,
     eta_q: Vec<f64>,
-    nb: Vec<u32>,
+    /// A step's moves: its winner and each neighbour, with their rates.
+    moves: Vec<(u32, f64)>,
     w_r: Vec<f64>,
     ages: AgeScratch,
 }
@@ -327,7 +328,7 @@ impl Trainer {
         Trainer {
             params: params.clone(),
             eta_q: vec![0.0; net.eta().len()],
-            nb: Vec::new(),
+            moves: Vec::new(),
             w_r: vec![0.0; net.dim()],
             ages: AgeScratch::default(),
             history: History::default(),
@@ -373,14 +374,15 @@ impl Trainer {
             net.connect(r, s2);
             net.disconnect(s1, s2);
         } else {
-            self.nb.clear();
-            self.nb.extend(net.adjacency(s1).iter().map(|&(n, _)| n));
-            net.move_toward(s1, xi, p.eps_b * h1);
-            for &n in &self.nb {
-                let n = n as usize;
-                let h = net.firing[n];
-                net.move_toward(n, xi, p.eps_n * h);
-            }
+            // The winner, then its neighbours, each at its rate, in one
+            // run of moves.
+            self.moves.clear();
+            self.moves.push((s1 as u32, p.eps_b * h1));
+            let firing = &net.firing;
+            let neighbours = net.adjacency(s1).iter();
+            self.moves
+                .extend(neighbours.map(|&(n, _)| (n, p.eps_n * firing[n as usize])));
+            net.move_all_toward(&self.moves, xi);
         }
         // Step 8: the winner's counter and its neighbours' (after insertion,
         // the new node is one of them).
