@@ -23,7 +23,7 @@ pub const FINITE_CHECK_NODES: usize = 1000;
 /// every [`FINITE_CHECK`] iterations times `1 + N / FINITE_CHECK_NODES`
 /// for a map of N nodes, and after the last (`done` counts from the start
 /// of training).
-#[inline]
+#[inline(always)]
 pub fn check_finite_every(
     net: &crate::graph::Network,
     done: usize,
@@ -31,10 +31,23 @@ pub fn check_finite_every(
     model: &str,
     hint: &str,
 ) -> Result<()> {
-    // The cheap test first, inlined: it runs every iteration.
+    // The cheap test inlined, the rest apart: it runs every iteration, and
+    // a call to it was 1.4 % of GNG's 40 000-signal fit.
     if !last && !done.is_multiple_of(FINITE_CHECK) {
         return Ok(());
     }
+    check_finite_at(net, done, last, model, hint)
+}
+
+/// [`check_finite_every`] past its cheap test.
+#[inline(never)]
+fn check_finite_at(
+    net: &crate::graph::Network,
+    done: usize,
+    last: bool,
+    model: &str,
+    hint: &str,
+) -> Result<()> {
     let every = FINITE_CHECK * (1 + net.n_nodes() / FINITE_CHECK_NODES);
     if !last && !done.is_multiple_of(every) {
         return Ok(());

@@ -545,7 +545,7 @@ pub(crate) struct StepRows<'a> {
 
 impl<'a> StepRows<'a> {
     /// [`Setup::row`].
-    #[inline]
+    #[inline(always)]
     pub fn row(&mut self, row: usize) -> &[f64] {
         self.rows.row(row, self.scratch)
     }
