@@ -17,8 +17,47 @@ pub fn sq_dist(a: &[f64], b: &[f64]) -> f64 {
     s
 }
 
-/// Per-column minimum and maximum of row-major `coords`.
+/// Per-column minimum and maximum of row-major `coords`: rows of 1 to 8
+/// columns as fixed-size arrays, which the compiler unrolls and takes a
+/// pair of columns at a time (a fit computes the box of its data twice,
+/// and the loop of run-time length took 13 instructions a value), the
+/// same `min` and `max` in the same order either way.
 pub fn bounding_box(coords: &[f64], dim: usize) -> (Vec<f64>, Vec<f64>) {
+    let (mut lo, mut hi) = match dim {
+        1 => fixed_box::<1>(coords),
+        2 => fixed_box::<2>(coords),
+        3 => fixed_box::<3>(coords),
+        4 => fixed_box::<4>(coords),
+        5 => fixed_box::<5>(coords),
+        6 => fixed_box::<6>(coords),
+        7 => fixed_box::<7>(coords),
+        8 => fixed_box::<8>(coords),
+        _ => any_box(coords, dim),
+    };
+    if coords.is_empty() {
+        lo.fill(0.0);
+        hi.fill(0.0);
+    }
+    (lo, hi)
+}
+
+/// [`bounding_box`] of rows of `D` columns.
+fn fixed_box<const D: usize>(coords: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut lo = [f64::INFINITY; D];
+    let mut hi = [f64::NEG_INFINITY; D];
+    for p in coords.chunks_exact(D) {
+        if let Some(p) = p.first_chunk::<D>() {
+            for a in 0..D {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+    }
+    (lo.to_vec(), hi.to_vec())
+}
+
+/// [`bounding_box`] of rows of any number of columns.
+fn any_box(coords: &[f64], dim: usize) -> (Vec<f64>, Vec<f64>) {
     let mut lo = vec![f64::INFINITY; dim];
     let mut hi = vec![f64::NEG_INFINITY; dim];
     for p in coords.chunks_exact(dim) {
@@ -26,10 +65,6 @@ pub fn bounding_box(coords: &[f64], dim: usize) -> (Vec<f64>, Vec<f64>) {
             lo[a] = lo[a].min(p[a]);
             hi[a] = hi[a].max(p[a]);
         }
-    }
-    if coords.is_empty() {
-        lo.fill(0.0);
-        hi.fill(0.0);
     }
     (lo, hi)
 }
@@ -656,6 +691,32 @@ mod tests {
         let (lo, hi) = bounding_box(&[1.0, 5.0, -2.0, 7.0], 2);
         assert_eq!((lo, hi), (vec![-2.0, 5.0], vec![1.0, 7.0]));
         assert_eq!(bounding_box(&[], 2), (vec![0.0; 2], vec![0.0; 2]));
+    }
+
+    /// The fixed-size boxes are the loop of run-time length's, bit for bit,
+    /// for 1 to 10 columns, with signed zeros and NaN among the values.
+    #[test]
+    fn boxes_of_every_width_are_the_plain_loop() {
+        let mut r = crate::sampling::rng(3);
+        for dim in 1..=10 {
+            let coords: Vec<f64> = (0..37 * dim)
+                .map(|k| match k % 11 {
+                    3 => 0.0,
+                    5 => -0.0,
+                    7 if k % 3 == 0 => f64::NAN,
+                    _ => crate::sampling::unit(&mut r) * 4.0 - 2.0,
+                })
+                .collect();
+            let bits = |(lo, hi): (Vec<f64>, Vec<f64>)| {
+                let b = |v: Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                (b(lo), b(hi))
+            };
+            assert_eq!(
+                bits(bounding_box(&coords, dim)),
+                bits(any_box(&coords, dim)),
+                "{dim} columns"
+            );
+        }
     }
 
     #[test]

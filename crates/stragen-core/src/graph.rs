@@ -460,10 +460,8 @@ impl Network {
     /// [`Network::move_toward`] for winner `i` by `winner_rate`, then
     /// [`Network::move_neighbours_toward`] by `neighbour_rate`: the same
     /// moves in the same order, in one loop, so that what the moves look
-    /// up is looked up once for the step: with the list read in place
-    /// rather than set aside (the two calls' setup and the list's round
-    /// trip were 4 % of GNG's 40 000-signal fit on the two-link dataset,
-    /// 84.3 against 80.6 M instructions).
+    /// up is looked up once for the step (docs/design.md, "A step's moves
+    /// in one run").
     pub fn move_winner_and_neighbours_toward(
         &mut self,
         i: usize,
