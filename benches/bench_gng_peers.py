@@ -35,12 +35,14 @@ Peers, each skipped with a printed reason when it is not available:
 * ``numpy loop``: a plain numpy GNG written here (:class:`NumpyGNG`), the same
   algorithm in the same order as stragen's core: a per-signal Python loop with
   vectorised numpy distance over all nodes, an adjacency matrix of edge ages.
-* ``stragen.GNG`` with ``history_every=0`` (the history's validation error
-  costs as much as training), on the same 2-column array; and, as a second
-  row, on the 6-column rows learning on the ``effector`` group (the usual
-  call: the nodes carry the joint angles along); and, as a third, that call
-  with the default history (``history_every=500``, log-spaced records), what
-  a user who sets nothing runs.
+* ``stragen.GNG`` with ``history_every=0``, on the same 2-column array;
+  as a second row, the same with the default history
+  (``history_every=500``, log-spaced records): the peers' input, with
+  what a user who sets nothing runs; as a third, on the 6-column rows
+  learning on the ``effector`` group, history off (the usual call: the
+  nodes carry the joint angles along, two of them periodic, which the
+  peers cannot take); and, as a fourth, that call with the default
+  history.
 
 Not compared: ``neupy`` (its ``GrowingNeuralGas`` needs Theano or
 TensorFlow 1.x: on Python 3.11 pip can only install neupy 0.6.5, whose
@@ -347,6 +349,10 @@ def main() -> None:
     rows: list[dict[str, Any]] = []
     steps: list[tuple[str, Callable[[], dict[str, Any]]]] = [
         ("stragen", lambda: run_stragen(x, args.stragen_repeats, args.seed, "")),
+        (
+            "stragen 2-col default",
+            lambda: run_stragen(x, args.stragen_repeats, args.seed, " (the default history)", history_every=500),
+        ),
         (
             "stragen 6-col",
             lambda: run_stragen(

@@ -454,11 +454,7 @@ impl SignalStep for Trainer {
         net.wins[s] += 1;
         net.error[s] += d2;
         net.firing[s] += 1.0;
-        net.move_toward(s, xi, p.eps_b);
-        for i in 0..net.degree(s) {
-            let nb = net.adjacency(s)[i].0 as usize;
-            net.move_toward(nb, xi, p.eps_n);
-        }
+        net.move_winner_and_neighbours_toward(s, xi, p.eps_b, p.eps_n);
         if t.is_multiple_of(p.lam) {
             self.remove_sparse();
             self.insert();
