@@ -462,6 +462,7 @@ impl Network {
     /// moves in the same order, in one loop, so that what the moves look
     /// up is looked up once for the step (docs/design.md, "A step's moves
     /// in one run").
+    #[inline(always)]
     pub fn move_winner_and_neighbours_toward(
         &mut self,
         i: usize,
