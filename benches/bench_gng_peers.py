@@ -50,9 +50,12 @@ Theano 1.0.0 fails to import, ``collections.MutableMapping`` being gone
 since Python 3.10; neupy 0.7/0.8 need ``tensorflow<1.14``, which has no
 wheel for Python 3.11).
 
-Each figure is the best of several repeats (``--stragen-repeats``, 20, for
-stragen, ``--repeats``, 5, for the numpy loop, ``--slow-repeats``, 3, for
-minigng and MDP), wall clock (``time.perf_counter``) and CPU time
+Each figure is the best of several repeats, run in ``--rounds`` (3) rounds of
+every implementation in turn so that a slow spell of a shared machine costs
+each implementation one round, not all its repeats: ``--stragen-repeats``
+(20) fits of stragen a round, and ``--repeats`` (5) of the numpy loop and
+``--slow-repeats`` (3) of minigng and MDP shared out among the rounds (at
+least one a round). Wall clock (``time.perf_counter``) and CPU time
 (``time.process_time``) of one thread. The machine is shared, so the load
 average is printed before and after. Not part of the test suite.
 """
@@ -320,10 +323,16 @@ def _fmt(seconds: float) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--repeats", type=int, default=5, help="repeats of the numpy loop (best kept)")
-    parser.add_argument("--stragen-repeats", type=int, default=20, help="repeats of stragen (best kept)")
+    parser.add_argument("--stragen-repeats", type=int, default=20, help="fits of stragen a round (best kept)")
     parser.add_argument("--slow-repeats", type=int, default=3, help="repeats of minigng and MDP (best kept)")
     parser.add_argument("--mdp-python", default=None, help="interpreter with numpy<1.24 and mdp installed")
     parser.add_argument("--seed", type=int, default=0, help="seed of the signals and of stragen")
+    parser.add_argument(
+        "--rounds",
+        type=int,
+        default=3,
+        help="rounds of every implementation in turn, the repeats shared out among them (best kept)",
+    )
     args = parser.parse_args()
 
     import stragen
@@ -346,7 +355,9 @@ def main() -> None:
     )
     print(f"# load average (1, 5, 15 min) before: {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}")
 
-    rows: list[dict[str, Any]] = []
+    rounds = max(1, args.rounds)
+    slow = max(1, -(-args.slow_repeats // rounds))
+    numpy_repeats = max(1, -(-args.repeats // rounds))
     steps: list[tuple[str, Callable[[], dict[str, Any]]]] = [
         ("stragen", lambda: run_stragen(x, args.stragen_repeats, args.seed, "")),
         (
@@ -370,17 +381,32 @@ def main() -> None:
                 history_every=500,
             ),
         ),
-        ("numpy", lambda: run_numpy(x, start, signals, args.repeats)),
-        ("minigng", lambda: run_minigng(x, start, signals, args.slow_repeats)),
-        ("mdp", lambda: run_mdp(args.mdp_python, x, start, signals, args.slow_repeats)),
+        ("numpy", lambda: run_numpy(x, start, signals, numpy_repeats)),
+        ("minigng", lambda: run_minigng(x, start, signals, slow)),
+        ("mdp", lambda: run_mdp(args.mdp_python, x, start, signals, slow)),
     ]
-    for key, step in steps:
-        res = step()
-        if "skip" in res:
-            print(f"# skipped {key}: {res['skip']}")
-            continue
-        print(f"# {res['name']}: {_fmt(res['wall'])} (best of {res['repeats']})", flush=True)
-        rows.append(res)
+    # Every implementation in each round, in turn: a slow spell of a
+    # shared machine (seconds long) then costs one round of each, not all
+    # of one implementation's repeats.
+    best: dict[str, dict[str, Any]] = {}
+    skipped: set[str] = set()
+    for r in range(rounds):
+        for key, step in steps:
+            if key in skipped:
+                continue
+            res = step()
+            if "skip" in res:
+                print(f"# skipped {key}: {res['skip']}")
+                skipped.add(key)
+                continue
+            print(f"# round {r + 1}: {res['name']}: {_fmt(res['wall'])} (best of {res['repeats']})", flush=True)
+            if key in best:
+                kept = best[key]
+                kept["wall"], kept["cpu"] = min(kept["wall"], res["wall"]), min(kept["cpu"], res["cpu"])
+                kept["repeats"] += res["repeats"]
+            else:
+                best[key] = res
+    rows = list(best.values())
     load1 = os.getloadavg()
     print(f"# load average (1, 5, 15 min) after: {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}")
 
