@@ -197,28 +197,20 @@ impl BlockScan {
     #[inline(always)]
     fn finish<const K: usize>(&self, lanes: &LaneBest, q: &[f64; K], best: &mut BestTwo) {
         let LaneBest { m1, m2, at } = lanes;
-        // The second smallest of all, folding lanes in halves: of two
-        // lanes' pairs (smallest, second), the smallest is the smaller
-        // smallest and the second the least of the larger smallest and
-        // both seconds. Selections only, so the value is one of the
-        // distances, bit for bit.
-        let (mut lo, mut sec) = (*m1, *m2);
-        let mut half = LANES;
-        while half > 1 {
-            half /= 2;
-            for j in 0..half {
-                let (a, b) = (lo[j], lo[j + half]);
-                let hi = if a > b { a } else { b };
-                let s = if sec[j] < sec[j + half] {
-                    sec[j]
-                } else {
-                    sec[j + half]
-                };
-                sec[j] = if hi < s { hi } else { s };
-                lo[j] = if a < b { a } else { b };
-            }
+        // The second smallest of all the lanes' pairs (smallest, second):
+        // the least smallest when two lanes share it, else the least of
+        // the other lanes' smallests and that lane's second (a lane's
+        // second is no less than its smallest). Selections only, so the
+        // value is one of the distances, bit for bit.
+        let least = least_of(*m1);
+        let mut others = [0.0f64; LANES];
+        let mut sharing = 0u32;
+        for j in 0..LANES {
+            let at_least = m1[j] == least;
+            sharing += u32::from(at_least);
+            others[j] = if at_least { m2[j] } else { m1[j] };
         }
-        let cut = sec[0];
+        let cut = if sharing > 1 { least } else { least_of(others) };
         if m2.iter().fold(false, |any, &d| any | (d <= cut)) {
             for (b, block) in self.blocks.chunks_exact(K * LANES).enumerate() {
                 let s = block_sq::<K, LANES>(block, q);
@@ -243,6 +235,23 @@ impl BlockScan {
             }
         }
     }
+}
+
+/// The least of `v`, by halves (selections, vector-wide).
+#[inline(always)]
+fn least_of(mut v: [f64; LANES]) -> f64 {
+    let mut half = LANES;
+    while half > 1 {
+        half /= 2;
+        for j in 0..half {
+            v[j] = if v[j + half] < v[j] {
+                v[j + half]
+            } else {
+                v[j]
+            };
+        }
+    }
+    v[0]
 }
 
 /// Per lane of the blocks: the two smallest squared distances and the
