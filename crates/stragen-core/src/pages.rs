@@ -44,6 +44,11 @@ fn advise_huge(_start: *mut u8, _bytes: usize) {}
 /// the training data is copied into, so that a signal's random row costs
 /// no page walk (about 5 % of a 1e4-node GNG step on 16 MB of rows).
 pub fn copied(values: &[f64]) -> Vec<f64> {
+    if std::mem::size_of_val(values) < HUGE_BYTES {
+        // Small: a plain copy, not zeroed first (reused heap memory is
+        // zeroed by a pass of its own).
+        return values.to_vec();
+    }
     let mut out = filled(values.len(), 0.0);
     out.copy_from_slice(values);
     out
