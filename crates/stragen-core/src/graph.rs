@@ -10,6 +10,7 @@
 use crate::adjacency::Adjacency;
 use crate::geometry::{ColumnSpace, Metric};
 use crate::index::{Index, NearestTwo};
+use crate::moves::{Listed, Moves, NeighboursOf, OneNode, WinnerAndNeighbours};
 use nalgebra::DMatrixView;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -971,105 +972,6 @@ impl BridgeScratch {
         if self.generation == 0 {
             self.mark.fill((0, 0));
             self.generation = 1;
-        }
-    }
-}
-
-/// Which nodes a run of moves moves, each with its rate
-/// ([`Network::move_each`]): a list of neighbours is read from the
-/// network's lists in place, borrowed apart from the rows that move.
-trait Moves {
-    /// The nodes and their rates, in order.
-    fn each<'a>(self, adj: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
-    where
-        Self: 'a;
-}
-
-/// One node ([`Network::move_toward`]).
-struct OneNode {
-    node: u32,
-    rate: f64,
-}
-
-impl Moves for OneNode {
-    #[inline(always)]
-    fn each<'a>(self, _: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
-    where
-        Self: 'a,
-    {
-        std::iter::once((self.node, self.rate))
-    }
-}
-
-/// A list of nodes, each with its rate ([`Network::move_all_toward`]).
-struct Listed<'a>(&'a [(u32, f64)]);
-
-impl Moves for Listed<'_> {
-    #[inline(always)]
-    fn each<'a>(self, _: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
-    where
-        Self: 'a,
-    {
-        self.0.iter().copied()
-    }
-}
-
-/// A node's neighbours at one rate ([`Network::move_neighbours_toward`]).
-struct NeighboursOf {
-    node: usize,
-    rate: f64,
-}
-
-impl Moves for NeighboursOf {
-    #[inline(always)]
-    fn each<'a>(self, adj: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
-    where
-        Self: 'a,
-    {
-        adj.list(self.node)
-            .iter()
-            .map(move |&(n, _)| (n, self.rate))
-    }
-}
-
-/// A winner at its rate, then its neighbours at theirs
-/// ([`Network::move_winner_and_neighbours_toward`]).
-struct WinnerAndNeighbours {
-    winner: usize,
-    winner_rate: f64,
-    rate: f64,
-}
-
-impl Moves for WinnerAndNeighbours {
-    #[inline(always)]
-    fn each<'a>(self, adj: &'a Adjacency) -> impl Iterator<Item = (u32, f64)> + 'a
-    where
-        Self: 'a,
-    {
-        WinnerThenList {
-            winner: Some((self.winner as u32, self.winner_rate)),
-            list: adj.list(self.winner).iter(),
-            rate: self.rate,
-        }
-    }
-}
-
-/// [`WinnerAndNeighbours`]'s nodes: a plain loop over it keeps one copy
-/// of the move's body, where a chain of two iterators is folded as two.
-struct WinnerThenList<'a> {
-    winner: Option<(u32, f64)>,
-    list: std::slice::Iter<'a, (u32, u32)>,
-    rate: f64,
-}
-
-impl Iterator for WinnerThenList<'_> {
-    type Item = (u32, f64);
-
-    #[inline(always)]
-    fn next(&mut self) -> Option<(u32, f64)> {
-        match self.winner.take() {
-            Some(w) => Some(w),
-            None => self.list.next().map(|&(n, _)| (n, self.rate)),
         }
     }
 }

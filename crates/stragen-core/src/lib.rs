@@ -77,6 +77,7 @@ pub mod layout;
 pub mod metrics;
 pub mod models;
 pub mod motion;
+pub(crate) mod moves;
 pub mod nearest_cache;
 pub mod normalize;
 pub mod pages;

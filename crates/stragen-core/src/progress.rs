@@ -36,23 +36,7 @@ pub fn check_finite_every(
     if !last && !done.is_multiple_of(FINITE_CHECK) {
         return Ok(());
     }
-    check_finite_at(net, done, last, model, hint)
-}
-
-/// [`check_finite_every`] past its cheap test.
-#[inline(never)]
-fn check_finite_at(
-    net: &crate::graph::Network,
-    done: usize,
-    last: bool,
-    model: &str,
-    hint: &str,
-) -> Result<()> {
-    let every = FINITE_CHECK * (1 + net.n_nodes() / FINITE_CHECK_NODES);
-    if !last && !done.is_multiple_of(every) {
-        return Ok(());
-    }
-    match net.non_finite() {
+    match non_finite_at(net, done, last) {
         None => Ok(()),
         Some(detail) => Err(StragenError::Diverged {
             model: model.into(),
@@ -61,6 +45,17 @@ fn check_finite_at(
             hint: hint.into(),
         }),
     }
+}
+
+/// What [`check_finite_every`] finds past its cheap test: the network's
+/// first non-finite value, on the iterations it checks.
+#[inline(never)]
+fn non_finite_at(net: &crate::graph::Network, done: usize, last: bool) -> Option<String> {
+    let every = FINITE_CHECK * (1 + net.n_nodes() / FINITE_CHECK_NODES);
+    if !last && !done.is_multiple_of(every) {
+        return None;
+    }
+    net.non_finite()
 }
 
 /// Progress callback: called with (iterations done, iterations in all) every
