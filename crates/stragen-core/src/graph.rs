@@ -461,8 +461,8 @@ impl Network {
     /// [`Network::move_toward`] for winner `i` by `winner_rate`, then
     /// [`Network::move_neighbours_toward`] by `neighbour_rate`: the same
     /// moves in the same order, in one loop, so that what the moves look
-    /// up is looked up once for the step (docs/design.md, "A step's moves
-    /// in one run").
+    /// up is looked up once for the step (docs/design.md, "Maps in 1 to 4
+    /// dimensions", the bullet "A step's moves in one run").
     #[inline(always)]
     pub fn move_winner_and_neighbours_toward(
         &mut self,

@@ -1,8 +1,9 @@
 //! Which nodes a run of moves moves, each with its rate: one node, a
 //! list, a node's neighbours, or a winner and then its neighbours
-//! (docs/design.md, "A step's moves in one run"). A run reads a list of
-//! neighbours from the network's adjacency in place, borrowed apart from
-//! the rows it moves (`crate::graph::Network`'s moves).
+//! (docs/design.md, "Maps in 1 to 4 dimensions", the bullet "A step's
+//! moves in one run"). A run reads a list of neighbours from the
+//! network's adjacency in place, borrowed apart from the rows it moves
+//! (`crate::graph::Network`'s moves).
 
 use crate::adjacency::Adjacency;
 
