@@ -86,8 +86,10 @@ impl Moves for WinnerAndNeighbours {
     }
 }
 
-/// [`WinnerAndNeighbours`]'s nodes: a plain loop over it keeps one copy
-/// of the move's body, where a chain of two iterators is folded as two.
+/// [`WinnerAndNeighbours`]'s nodes. `once(winner).chain(list)` gives the
+/// same moves, but the loop over it compiled worse: 79.1 against 77.9 M
+/// instructions of GNG's fit on the two-link dataset
+/// (`benches/fit_calls.py`).
 struct WinnerThenList<'a> {
     winner: Option<(u32, f64)>,
     list: std::slice::Iter<'a, (u32, u32)>,

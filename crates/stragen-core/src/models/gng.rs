@@ -581,8 +581,8 @@ impl Trainer {
         // them in one loop after step 4 (the same moves: step 4 reads no
         // weights); a larger one moves the winner first, while its list of
         // neighbours is fetched.
-        let in_cache = !net.prefetches();
-        if !in_cache {
+        let large = net.prefetches();
+        if large {
             net.move_toward(s1, xi, p.eps_b);
             net.prefetch_neighbours(s1);
         }
@@ -590,10 +590,10 @@ impl Trainer {
         if let Some((e, _)) = net.connect(s1, s2) {
             *net.age_mut(e) = 0;
         }
-        if in_cache {
-            net.move_winner_and_neighbours_toward(s1, xi, p.eps_b, p.eps_n);
-        } else {
+        if large {
             net.move_neighbours_toward(s1, xi, p.eps_n);
+        } else {
+            net.move_winner_and_neighbours_toward(s1, xi, p.eps_b, p.eps_n);
         }
         // Steps 7-8.
         self.ages.age_and_prune(net, s1, p.max_age);

@@ -70,10 +70,9 @@ impl Validation {
                 .collect(),
             None => Vec::new(),
         };
-        let learning = if source.scale.is_some() { &learn } else { &raw };
         let error = HistoryError::new(
             &raw,
-            learning,
+            learning_rows(&raw, &learn, source.scale),
             dim,
             val_cols,
             source.features,
@@ -87,11 +86,7 @@ impl Validation {
     /// Validation errors of `net` in raw units of the validation columns:
     /// to the nearest node on them, and to the node the net itself picks.
     pub(crate) fn record(&mut self, net: &Network, scale: Option<&MinMax>) -> (f64, f64) {
-        let learn = if scale.is_some() {
-            &self.learn
-        } else {
-            &self.raw
-        };
+        let learn = learning_rows(&self.raw, &self.learn, scale);
         self.error.record(net, &self.raw, learn, scale)
     }
 
@@ -102,6 +97,16 @@ impl Validation {
             error: self.error.naive(),
             ..self
         }
+    }
+}
+
+/// The samples' rows in learning units: `learn`, or the raw rows
+/// themselves where the units are the same (no `scale`).
+fn learning_rows<'v>(raw: &'v [f64], learn: &'v [f64], scale: Option<&MinMax>) -> &'v [f64] {
+    if scale.is_some() {
+        learn
+    } else {
+        raw
     }
 }
 
